@@ -1,0 +1,101 @@
+/* eaw.h: public C API of libeaw, the edge-avoiding à-trous wavelet filter. */
+#ifndef EAW_H
+#define EAW_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define EAW_VERSION_MAJOR 0
+#define EAW_VERSION_MINOR 1
+#define EAW_VERSION_PATCH 0
+#define EAW_VERSION_STRING "0.1.0"
+
+/* Every libeaw function that can fail returns one of these. */
+typedef enum eaw_result {
+    EAW_OK = 0,
+    EAW_ERR_NOMEM,       /* allocation failed */
+    EAW_ERR_ARG,         /* invalid argument (bad size, NULL plane, bad parameter) */
+    EAW_ERR_IO,          /* open/read/write/rename failed (see errno) */
+    EAW_ERR_FORMAT,      /* not an EXR file, or corrupt data */
+    EAW_ERR_UNSUPPORTED, /* valid but unsupported content (deep, multi-view, subsampled) */
+    EAW_ERR_CHANNELS,    /* required channel missing or mapping ambiguous */
+    EAW_ERR_SIZE,        /* sizes or data windows do not match */
+    EAW_ERR_LIMIT,       /* would need more memory than the configured limit */
+    EAW_ERR_INTERRUPTED, /* stopped by a signal */
+    EAW_ERR_ISA          /* requested instruction set not supported by this CPU */
+} eaw_result;
+
+const char *eaw_result_string(eaw_result r);
+
+/* Version of the library actually linked, as "MAJOR.MINOR.PATCH". */
+const char *eaw_version(void);
+
+typedef enum eaw_mode {
+    EAW_MODE_LITERAL = 0, /* exactly the DESIGN contract (Dammertz et al. 2010) */
+    EAW_MODE_AUTO = 1     /* demodulation, variance guidance, automatic sigmas */
+} eaw_mode;
+
+typedef enum eaw_isa {
+    EAW_ISA_AUTO = 0,      /* best the CPU supports */
+    EAW_ISA_REFERENCE = 1, /* the literal scalar reference loop (slow, the oracle) */
+    EAW_ISA_SCALAR = 2,    /* fast algorithm, plain C */
+    EAW_ISA_AVX2 = 3,      /* fast algorithm, AVX2+FMA */
+    EAW_ISA_AVX512 = 4     /* fast algorithm, AVX-512F */
+} eaw_isa;
+
+const char *eaw_isa_name(eaw_isa isa);
+
+/* Filter parameters. Sigmas are the standard deviations σ of the DESIGN contract; the seed
+ * GLSL's c_phi/n_phi/p_phi are σ². A sigma of INFINITY (or <= 0 means "term off": see
+ * eaw_params_default) disables that term. */
+typedef struct eaw_params {
+    int levels;           /* number of à-trous levels N, >= 1; default 5 */
+    float sigma_color;    /* σ_c, default 1.0 */
+    float sigma_normal;   /* σ_n, default 0.1 (divided by step per level, as in the seed) */
+    float sigma_position; /* σ_p, default 1.0 */
+    eaw_mode mode;        /* default EAW_MODE_LITERAL in the library */
+    eaw_isa isa;          /* default EAW_ISA_AUTO */
+    int threads;          /* 0 = OpenMP default */
+} eaw_params;
+
+void eaw_params_default(eaw_params *p);
+
+/* One frame to filter: planar float32 rows, width*height each, row-major.
+ * color is required; every other plane set is optional (all three NULL = absent). */
+typedef struct eaw_frame {
+    int width, height;
+    const float *color[3];
+    const float *normal[3];
+    const float *position[3];
+    const float *albedo[3];  /* used by EAW_MODE_AUTO */
+    const float *variance;   /* per-pixel variance of colour luminance, optional */
+    const float *background; /* optional mask: nonzero = no geometry */
+} eaw_frame;
+
+/* What a run did, for -v and --json. */
+typedef struct eaw_report {
+    eaw_isa isa_used;
+    int levels_run;
+    long long nonfinite_in; /* colour samples that were NaN or Inf on input */
+    double seconds_filter;
+    float sigma_color, sigma_normal, sigma_position; /* the values used */
+    int used_normal, used_position, used_albedo, used_variance;
+} eaw_report;
+
+/* Filter frame->color into out[0..2] (width*height floats each, may not alias the input).
+ * report may be NULL. Thread safe: calls on different frames may run concurrently. */
+eaw_result eaw_filter(const eaw_frame *frame, float *const out[3], const eaw_params *params,
+                      eaw_report *report);
+
+/* The best ISA this CPU supports (never EAW_ISA_AUTO). */
+eaw_isa eaw_isa_detect(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
