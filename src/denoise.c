@@ -1,0 +1,313 @@
+/* denoise.c: one frame end to end: open, map AOVs, decode, filter, write atomically. */
+#include "denoise.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "json.h"
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void eaw_denoise_opts_default(eaw_denoise_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    eaw_params_default(&o->params);
+    eaw_write_options_default(&o->wopts);
+    o->max_memory = eaw_default_max_memory();
+}
+
+size_t eaw_default_max_memory(void)
+{
+    long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGESIZE);
+    if (pages <= 0 || size <= 0) return (size_t)4 << 30;
+    return (size_t)pages * (size_t)size / 2;
+}
+
+/* Same file by device and inode: the output must never replace an input. */
+static int same_file(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    if (stat(a, &sa) != 0 || stat(b, &sb) != 0) return 0;
+    return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+/* The data window of an AOV file must be the colour's, pixel for pixel. */
+static eaw_result check_window(const eaw_part *c, const eaw_part *a, char *err, size_t errlen)
+{
+    if (c->width != a->width || c->height != a->height) {
+        snprintf(err, errlen, "size %dx%d differs from the colour image's %dx%d", a->width,
+                 a->height, c->width, c->height);
+        return EAW_ERR_SIZE;
+    }
+    if (memcmp(c->data_window, a->data_window, sizeof c->data_window) != 0) {
+        snprintf(err, errlen,
+                 "data window (%d,%d)-(%d,%d) differs from the colour image's (%d,%d)-(%d,%d)",
+                 a->data_window[0], a->data_window[1], a->data_window[2], a->data_window[3],
+                 c->data_window[0], c->data_window[1], c->data_window[2], c->data_window[3]);
+        return EAW_ERR_SIZE;
+    }
+    return EAW_OK;
+}
+
+/* Loads the channels of ref from f and points planes[] at them. */
+static eaw_result load_ref(eaw_exr *f, const eaw_aov_ref *ref, const float *planes[3], char *err,
+                           size_t errlen)
+{
+    const char *names[3];
+    int n = eaw_aov_channel_names(f, ref, names);
+    if (!n) return EAW_OK;
+    eaw_result r = eaw_exr_load(f, ref->part, names, n, err, errlen);
+    if (r != EAW_OK) return r;
+    for (int i = 0; i < n; i++) {
+        const eaw_channel *ch = &f->parts[ref->part].channels[ref->chan[i]];
+        if (!ch->data) {
+            snprintf(err, errlen, "channel %s is of type uint and cannot be used as %s", ch->name,
+                     "an AOV");
+            return EAW_ERR_CHANNELS;
+        }
+        planes[i] = ch->data;
+    }
+    return EAW_OK;
+}
+
+eaw_result eaw_denoise_file(const eaw_denoise_opts *o, eaw_denoise_stats *st, char *err,
+                            size_t errlen, const char **errfile)
+{
+    eaw_exr *files[EAW_AOV_COUNT] = {0}; /* [0] main input; [k] separate AOV file of kind k */
+    float *out[3] = {0};
+    eaw_part *wparts = NULL;
+    int nw = 0;
+    eaw_result r = EAW_OK;
+    double t0 = now();
+
+    memset(st, 0, sizeof *st);
+    err[0] = 0;
+    *errfile = o->input;
+    if (o->output) {
+        if (strcmp(o->input, o->output) == 0 || same_file(o->input, o->output)) {
+            *errfile = o->output;
+            snprintf(err, errlen, "output would overwrite the input; choose another -o");
+            return EAW_ERR_ARG;
+        }
+        for (int k = 1; k < EAW_AOV_COUNT; k++)
+            if (o->aov_file[k] &&
+                (strcmp(o->aov_file[k], o->output) == 0 || same_file(o->aov_file[k], o->output))) {
+                *errfile = o->output;
+                snprintf(err, errlen, "output would overwrite the %s input; choose another -o",
+                         eaw_aov_kind_name((eaw_aov_kind)k));
+                return EAW_ERR_ARG;
+            }
+    }
+
+    r = eaw_exr_open(o->input, o->max_memory, &files[0], err, errlen);
+    if (r != EAW_OK) goto done;
+    eaw_exr *in = files[0];
+    r = eaw_aov_detect(in, &o->ov, &st->map, err, errlen);
+    if (r != EAW_OK) goto done;
+    const eaw_part *cpart = &in->parts[st->map.aov[EAW_AOV_COLOR].part];
+    st->width = cpart->width;
+    st->height = cpart->height;
+    for (int k = 0; k < EAW_AOV_COUNT; k++)
+        st->map_file[k] = o->input;
+
+    for (int k = 1; k < EAW_AOV_COUNT; k++) {
+        if (!o->aov_file[k]) continue;
+        *errfile = o->aov_file[k];
+        r = eaw_exr_open(o->aov_file[k], o->max_memory, &files[k], err, errlen);
+        if (r != EAW_OK) goto done;
+        eaw_aov_ref ref;
+        r = eaw_aov_detect_one(files[k], (eaw_aov_kind)k, o->ov.pass[k], &ref, err, errlen);
+        if (r != EAW_OK) goto done;
+        r = check_window(cpart, &files[k]->parts[ref.part], err, errlen);
+        if (r != EAW_OK) goto done;
+        st->map.aov[k] = ref;
+        st->map_file[k] = o->aov_file[k];
+    }
+    *errfile = o->input;
+    if (o->list_out) {
+        eaw_aov_print(o->list_out, in, &st->map);
+        for (int k = 1; k < EAW_AOV_COUNT; k++)
+            if (files[k])
+                fprintf(o->list_out, "  %s from %s\n", eaw_aov_kind_name((eaw_aov_kind)k),
+                        o->aov_file[k]);
+        goto done;
+    }
+
+    /* Decode: everything when carrying the other passes to the output, else only what is used. */
+    eaw_frame frame = {0};
+    frame.width = st->width;
+    frame.height = st->height;
+    if (o->output && !o->only_color) {
+        for (int p = 0; p < in->nparts; p++) {
+            r = eaw_exr_load(in, p, NULL, 0, err, errlen);
+            if (r != EAW_OK) goto done;
+        }
+    }
+    const float *dummy[3];
+    const float **slot[EAW_AOV_COUNT] = {frame.color, frame.normal, frame.position, frame.albedo,
+                                         dummy,       dummy,        dummy};
+    for (int k = 0; k < EAW_AOV_COUNT; k++) {
+        const eaw_aov_ref *ref = &st->map.aov[k];
+        eaw_exr *f = files[k] ? files[k] : in;
+        if (ref->part < 0) continue;
+        *errfile = st->map_file[k];
+        /* Depth and variance are read for the report and the auto modes, not literal. */
+        if (slot[k] == dummy && o->params.mode == EAW_MODE_LITERAL) continue;
+        const float *planes[3] = {0};
+        r = load_ref(f, ref, planes, err, errlen);
+        if (r != EAW_OK) goto done;
+        if (slot[k] != dummy)
+            for (int i = 0; i < ref->nchan; i++)
+                slot[k][i] = planes[i];
+        if (k == EAW_AOV_VARIANCE) frame.variance = planes[0];
+        const char *names[3];
+        int n = eaw_aov_channel_names(f, ref, names);
+        for (int i = 0; i < n; i++)
+            snprintf(st->map_names[k][i], sizeof st->map_names[k][i], "%s", names[i]);
+    }
+    *errfile = o->input;
+    {
+        const char *names[3];
+        int n = eaw_aov_channel_names(in, &st->map.aov[EAW_AOV_ALPHA], names);
+        if (n)
+            snprintf(st->map_names[EAW_AOV_ALPHA][0], sizeof st->map_names[0][0], "%s", names[0]);
+        if (n && o->output) {
+            r = eaw_exr_load(in, st->map.aov[EAW_AOV_ALPHA].part, names, 1, err, errlen);
+            if (r != EAW_OK) goto done;
+        }
+    }
+    st->t_read = now() - t0;
+    if (!o->output) goto done;
+
+    /* Filter. */
+    double t1 = now();
+    size_t npix = (size_t)st->width * (size_t)st->height;
+    for (int i = 0; i < 3; i++) {
+        out[i] = malloc(npix * sizeof(float));
+        if (!out[i]) {
+            r = EAW_ERR_NOMEM;
+            snprintf(err, errlen, "out of memory for a %dx%d image", st->width, st->height);
+            goto done;
+        }
+    }
+    r = eaw_filter(&frame, out, &o->params, &st->report);
+    if (r != EAW_OK) {
+        snprintf(err, errlen, "filter failed: %s", eaw_result_string(r));
+        goto done;
+    }
+    st->t_filter = now() - t1;
+
+    /* Write: the input's parts with the colour replaced in place, or the colour alone. */
+    double t2 = now();
+    const eaw_aov_ref *c = &st->map.aov[EAW_AOV_COLOR];
+    const eaw_aov_ref *a = &st->map.aov[EAW_AOV_ALPHA];
+    nw = o->only_color ? 1 : in->nparts;
+    wparts = calloc((size_t)nw, sizeof *wparts);
+    if (!wparts) {
+        r = EAW_ERR_NOMEM;
+        goto done;
+    }
+    for (int p = 0; p < nw; p++) {
+        const eaw_part *src = o->only_color ? cpart : &in->parts[p];
+        wparts[p] = *src;
+        wparts[p].channels = calloc((size_t)src->nchannels, sizeof(eaw_channel));
+        if (!wparts[p].channels) {
+            r = EAW_ERR_NOMEM;
+            goto done;
+        }
+        int m = 0;
+        for (int ch = 0; ch < src->nchannels; ch++) {
+            int part = o->only_color ? c->part : p;
+            int is_color = -1;
+            for (int i = 0; i < 3; i++)
+                if (part == c->part && ch == c->chan[i]) is_color = i;
+            int is_alpha = part == a->part && ch == a->chan[0];
+            if (o->only_color && is_color < 0 && !is_alpha) continue;
+            eaw_channel cc = src->channels[ch];
+            if (is_color >= 0) {
+                cc.data = out[is_color];
+                cc.udata = NULL;
+                cc.type = o->half ? EAW_PIXEL_HALF : EAW_PIXEL_FLOAT;
+                if (!o->half && src->channels[ch].type == EAW_PIXEL_HALF)
+                    cc.type = EAW_PIXEL_HALF; /* keep the input's precision */
+            }
+            wparts[p].channels[m++] = cc;
+        }
+        wparts[p].nchannels = m;
+    }
+    *errfile = o->output;
+    r = eaw_exr_write(o->output, wparts, nw, in, &o->wopts, NULL, 0, err, errlen);
+    if (r != EAW_OK) goto done;
+    st->t_write = now() - t2;
+
+done:
+    st->t_total = now() - t0;
+    if (wparts)
+        for (int p = 0; p < nw; p++)
+            free(wparts[p].channels);
+    free(wparts);
+    for (int i = 0; i < 3; i++)
+        free(out[i]);
+    for (int k = 0; k < EAW_AOV_COUNT; k++)
+        eaw_exr_close(files[k]);
+    return r;
+}
+
+void eaw_denoise_json(FILE *out, const eaw_denoise_opts *o, const eaw_denoise_stats *st)
+{
+    const eaw_params *p = &o->params;
+    fputs("{\"input\": ", out);
+    eaw_json_str(out, o->input);
+    fputs(", \"output\": ", out);
+    eaw_json_str(out, o->output);
+    fprintf(out, ", \"width\": %d, \"height\": %d, \"layer\": ", st->width, st->height);
+    eaw_json_str(out, st->map.layer);
+    fputs(", \"mapping\": {", out);
+    for (int k = 0; k < EAW_AOV_COUNT; k++) {
+        fprintf(out, "%s\"%s\": ", k ? ", " : "", eaw_aov_kind_name((eaw_aov_kind)k));
+        if (!st->map_names[k][0][0]) {
+            fputs("null", out);
+            continue;
+        }
+        fputs("{\"file\": ", out);
+        eaw_json_str(out, st->map_file[k]);
+        fputs(", \"channels\": [", out);
+        for (int i = 0; i < 3 && st->map_names[k][i][0]; i++) {
+            if (i) fputs(", ", out);
+            eaw_json_str(out, st->map_names[k][i]);
+        }
+        fputs("]", out);
+        if (k == EAW_AOV_NORMAL)
+            fprintf(out, ", \"space\": \"%s\"", st->map.aov[k].camera_space ? "camera" : "world");
+        fputs("}", out);
+    }
+    fprintf(out, "}, \"params\": {\"mode\": \"%s\", \"levels\": %d, \"sigma_color\": ",
+            p->mode == EAW_MODE_LITERAL ? "literal" : "auto", p->levels);
+    eaw_json_num(out, st->report.sigma_color);
+    fputs(", \"sigma_normal\": ", out);
+    eaw_json_num(out, st->report.sigma_normal);
+    fputs(", \"sigma_position\": ", out);
+    eaw_json_num(out, st->report.sigma_position);
+    fprintf(out, ", \"isa\": \"%s\", \"threads\": %d}", eaw_isa_name(st->report.isa_used),
+            p->threads);
+    fprintf(out, ", \"levels_run\": %d, \"nonfinite_in\": %lld", st->report.levels_run,
+            st->report.nonfinite_in);
+    fputs(", \"seconds\": {\"read\": ", out);
+    eaw_json_num(out, st->t_read);
+    fputs(", \"filter\": ", out);
+    eaw_json_num(out, st->t_filter);
+    fputs(", \"write\": ", out);
+    eaw_json_num(out, st->t_write);
+    fputs(", \"total\": ", out);
+    eaw_json_num(out, st->t_total);
+    fputs("}}\n", out);
+}

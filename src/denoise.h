@@ -1,0 +1,53 @@
+/* denoise.h: one frame end to end: read EXR(s), map AOVs, filter, write EXR. */
+#ifndef EAW_DENOISE_H
+#define EAW_DENOISE_H
+
+#include <stdio.h>
+
+#include "aov.h"
+#include "eaw.h"
+#include "exrio.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct eaw_denoise_opts {
+    const char *input;                   /* colour (and usually every AOV) */
+    const char *output;                  /* NULL with list_only */
+    const char *aov_file[EAW_AOV_COUNT]; /* separate AOV files (--normal-file ...), NULL = none */
+    eaw_aov_overrides ov;
+    eaw_params params;
+    eaw_write_options wopts;
+    int only_color;    /* write just the colour (+alpha) channels */
+    int half;          /* write the denoised colour channels as HALF */
+    size_t max_memory; /* bytes of decoded data allowed, 0 = no limit */
+    FILE *list_out;    /* --list: print parts, channels and the mapping here; decode nothing */
+} eaw_denoise_opts;
+
+void eaw_denoise_opts_default(eaw_denoise_opts *o);
+
+typedef struct eaw_denoise_stats {
+    int width, height;
+    double t_read, t_filter, t_write, t_total; /* seconds */
+    eaw_report report;
+    eaw_aov_map map;
+    char map_names[EAW_AOV_COUNT][3][256]; /* channel names used, "" = absent */
+    const char *map_file[EAW_AOV_COUNT];   /* which file each AOV came from */
+} eaw_denoise_stats;
+
+/* Runs one frame. On failure, err holds a one-line reason and *errfile the path it concerns. */
+eaw_result eaw_denoise_file(const eaw_denoise_opts *o, eaw_denoise_stats *st, char *err,
+                            size_t errlen, const char **errfile);
+
+/* --json: one object describing a finished frame. */
+void eaw_denoise_json(FILE *out, const eaw_denoise_opts *o, const eaw_denoise_stats *st);
+
+/* A default --max-memory for this machine: half of physical RAM. */
+size_t eaw_default_max_memory(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,372 @@
+/* eawdenoise.c: the command line: parse options, denoise, report, exit status. */
+#include <errno.h>
+#include <getopt.h>
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <unistd.h>
+
+#include "denoise.h"
+
+#define PROG "eawdenoise"
+
+enum { EXIT_OK = 0, EXIT_FAILED = 1, EXIT_USAGE = 2 };
+
+static void usage(FILE *out)
+{
+    fputs("Usage: " PROG " INPUT.exr -o OUTPUT.exr [options]\n"
+          "       " PROG " --list INPUT.exr\n"
+          "Denoise a path-traced OpenEXR frame with the edge-avoiding a-trous wavelet filter\n"
+          "(Dammertz et al. 2010), guided by the normal and position AOVs found in the file.\n"
+          "\n"
+          "Filter:\n"
+          "  -l, --levels N           a-trous levels, step 2^i (default 5)\n"
+          "      --sigma-color S      colour sigma; the seed GLSL's c_phi = S^2 (default 1)\n"
+          "      --sigma-normal S     normal sigma, divided by the step (default 0.1)\n"
+          "      --sigma-position S   position sigma, in scene units (default 1)\n"
+          "                           a sigma of 'inf' switches that term off\n"
+          "      --mode literal       the seed's filter exactly (the only mode so far)\n"
+          "      --isa NAME           auto, reference, scalar, avx2, avx512 (default auto)\n"
+          "  -j, --threads N          worker threads (default: all cores)\n"
+          "\n"
+          "Channels (detected; these override):\n"
+          "      --layer NAME         view layer to use when there are several\n"
+          "      --color PASS         colour pass, as LAYER.PASS or PASS (e.g. Combined)\n"
+          "      --normal PASS, --position PASS, --albedo PASS\n"
+          "      --normal-file F, --position-file F, --albedo-file F\n"
+          "                           AOVs in separate files (the POV-Ray workflow)\n"
+          "      --list               print the parts, channels and mapping; write nothing\n"
+          "\n"
+          "Output:\n"
+          "  -o, --output FILE        output EXR (written atomically; never the input)\n"
+          "      --compression C      none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab\n"
+          "                           (default zip)\n"
+          "      --half               write the denoised colour as half floats\n"
+          "      --only-color         write only the colour (and alpha), not the other passes\n"
+          "      --max-memory SIZE    refuse inputs needing more (e.g. 8G; default half of RAM)\n"
+          "\n"
+          "Reporting:\n"
+          "  -v, --verbose            mapping, parameters and times on stderr\n"
+          "  -q, --quiet              errors only\n"
+          "      --json               a JSON report on stdout\n"
+          "  -h, --help               this help\n"
+          "  -V, --version            version\n"
+          "\n"
+          "Exit status: 0 done, 1 an input failed, 2 usage error. See eawdenoise(1).\n",
+          out);
+}
+
+static int usage_error(const char *fmt, const char *a, const char *b)
+{
+    fprintf(stderr, PROG ": ");
+    fprintf(stderr, fmt, a, b);
+    fprintf(stderr, "; see '" PROG " --help'\n");
+    return EXIT_USAGE;
+}
+
+static int parse_int(const char *opt, const char *s, int lo, int hi, int *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (errno || end == s || *end || v < lo || v > hi) {
+        char range[64];
+        snprintf(range, sizeof range, "%d to %d", lo, hi);
+        fprintf(stderr, PROG ": %s: '%s' is not a whole number from %s; see '" PROG " --help'\n",
+                opt, s, range);
+        return 0;
+    }
+    *out = (int)v;
+    return 1;
+}
+
+static int parse_sigma(const char *opt, const char *s, float *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (errno == ERANGE && isinf(v)) errno = 0;
+    if (errno || end == s || *end || isnan(v) || v <= 0) {
+        fprintf(stderr,
+                PROG ": %s: '%s' is not a positive number (or 'inf'); see '" PROG " --help'\n", opt,
+                s);
+        return 0;
+    }
+    *out = (float)v;
+    return 1;
+}
+
+static int parse_size(const char *opt, const char *s, size_t *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    double mul = 1;
+    if (end != s && *end) {
+        switch (*end) {
+        case 'k':
+        case 'K':
+            mul = 1024.0;
+            break;
+        case 'm':
+        case 'M':
+            mul = 1024.0 * 1024;
+            break;
+        case 'g':
+        case 'G':
+            mul = 1024.0 * 1024 * 1024;
+            break;
+        case 't':
+        case 'T':
+            mul = 1024.0 * 1024 * 1024 * 1024;
+            break;
+        default:
+            mul = -1;
+        }
+        if (mul > 0 && end[1] && !(end[1] == 'B' && !end[2]) && !(end[1] == 'i' && end[2] == 'B'))
+            mul = -1;
+    }
+    if (errno || end == s || mul < 0 || !(v > 0) || v * mul > 1e18) {
+        fprintf(stderr, PROG ": %s: '%s' is not a size such as 512M or 8G; see '" PROG " --help'\n",
+                opt, s);
+        return 0;
+    }
+    *out = (size_t)(v * mul);
+    return 1;
+}
+
+static int parse_compression(const char *s, int *out)
+{
+    static const char *const names[] = {"none",  "rle", "zips", "zip",  "piz",
+                                        "pxr24", "b44", "b44a", "dwaa", "dwab"};
+    for (int i = 0; i < (int)(sizeof names / sizeof names[0]); i++)
+        if (strcasecmp(s, names[i]) == 0) {
+            *out = i;
+            return 1;
+        }
+    return 0;
+}
+
+static int parse_isa(const char *s, eaw_isa *out)
+{
+    for (int i = EAW_ISA_AUTO; i <= EAW_ISA_AVX512; i++)
+        if (strcasecmp(s, eaw_isa_name((eaw_isa)i)) == 0) {
+            *out = (eaw_isa)i;
+            return 1;
+        }
+    return 0;
+}
+
+enum {
+    OPT_SIGMA_C = 256,
+    OPT_SIGMA_N,
+    OPT_SIGMA_P,
+    OPT_MODE,
+    OPT_ISA,
+    OPT_LAYER,
+    OPT_COLOR,
+    OPT_NORMAL,
+    OPT_POSITION,
+    OPT_ALBEDO,
+    OPT_NORMAL_FILE,
+    OPT_POSITION_FILE,
+    OPT_ALBEDO_FILE,
+    OPT_LIST,
+    OPT_COMPRESSION,
+    OPT_HALF,
+    OPT_ONLY_COLOR,
+    OPT_MAX_MEMORY,
+    OPT_JSON
+};
+
+static const struct option long_opts[] = {
+    {"levels", required_argument, 0, 'l'},
+    {"sigma-color", required_argument, 0, OPT_SIGMA_C},
+    {"sigma-colour", required_argument, 0, OPT_SIGMA_C},
+    {"sigma-normal", required_argument, 0, OPT_SIGMA_N},
+    {"sigma-position", required_argument, 0, OPT_SIGMA_P},
+    {"mode", required_argument, 0, OPT_MODE},
+    {"isa", required_argument, 0, OPT_ISA},
+    {"threads", required_argument, 0, 'j'},
+    {"layer", required_argument, 0, OPT_LAYER},
+    {"color", required_argument, 0, OPT_COLOR},
+    {"colour", required_argument, 0, OPT_COLOR},
+    {"normal", required_argument, 0, OPT_NORMAL},
+    {"position", required_argument, 0, OPT_POSITION},
+    {"albedo", required_argument, 0, OPT_ALBEDO},
+    {"normal-file", required_argument, 0, OPT_NORMAL_FILE},
+    {"position-file", required_argument, 0, OPT_POSITION_FILE},
+    {"albedo-file", required_argument, 0, OPT_ALBEDO_FILE},
+    {"list", no_argument, 0, OPT_LIST},
+    {"output", required_argument, 0, 'o'},
+    {"compression", required_argument, 0, OPT_COMPRESSION},
+    {"half", no_argument, 0, OPT_HALF},
+    {"only-color", no_argument, 0, OPT_ONLY_COLOR},
+    {"only-colour", no_argument, 0, OPT_ONLY_COLOR},
+    {"max-memory", required_argument, 0, OPT_MAX_MEMORY},
+    {"verbose", no_argument, 0, 'v'},
+    {"quiet", no_argument, 0, 'q'},
+    {"json", no_argument, 0, OPT_JSON},
+    {"help", no_argument, 0, 'h'},
+    {"version", no_argument, 0, 'V'},
+    {0, 0, 0, 0}};
+
+static void print_verbose(const eaw_denoise_opts *o, const eaw_denoise_stats *st)
+{
+    fprintf(stderr, PROG ": %s: %dx%d, layer \"%s\"\n", o->input, st->width, st->height,
+            st->map.layer);
+    for (int k = 0; k < EAW_AOV_COUNT; k++) {
+        if (!st->map_names[k][0][0]) continue;
+        fprintf(stderr, "  %-9s %s", eaw_aov_kind_name((eaw_aov_kind)k), st->map_names[k][0]);
+        for (int i = 1; i < 3 && st->map_names[k][i][0]; i++)
+            fprintf(stderr, ", %s", st->map_names[k][i]);
+        if (st->map_file[k] != o->input) fprintf(stderr, "  (from %s)", st->map_file[k]);
+        fputc('\n', stderr);
+    }
+    fprintf(stderr,
+            "  params    mode %s, %d levels, sigma colour %g, normal %g, position %g, isa %s\n",
+            o->params.mode == EAW_MODE_LITERAL ? "literal" : "auto", o->params.levels,
+            st->report.sigma_color, st->report.sigma_normal, st->report.sigma_position,
+            eaw_isa_name(st->report.isa_used));
+    if (st->report.nonfinite_in)
+        fprintf(stderr, "  non-finite colour samples in the input: %lld\n",
+                st->report.nonfinite_in);
+    fprintf(stderr, "  time      read %.3f s, filter %.3f s, write %.3f s, total %.3f s\n",
+            st->t_read, st->t_filter, st->t_write, st->t_total);
+}
+
+int main(int argc, char **argv)
+{
+    eaw_denoise_opts o;
+    eaw_denoise_opts_default(&o);
+    int verbose = 0, quiet = 0, json = 0, list = 0;
+    const char *output = NULL;
+
+    opterr = 0;
+    int c;
+    while ((c = getopt_long(argc, argv, ":l:j:o:vqhV", long_opts, NULL)) != -1) {
+        const char *optname = argv[optind - 1];
+        switch (c) {
+        case 'l':
+            if (!parse_int("--levels", optarg, 1, 30, &o.params.levels)) return EXIT_USAGE;
+            break;
+        case 'j':
+            if (!parse_int("--threads", optarg, 1, 1024, &o.params.threads)) return EXIT_USAGE;
+            o.wopts.threads = o.params.threads;
+            break;
+        case OPT_SIGMA_C:
+            if (!parse_sigma("--sigma-color", optarg, &o.params.sigma_color)) return EXIT_USAGE;
+            break;
+        case OPT_SIGMA_N:
+            if (!parse_sigma("--sigma-normal", optarg, &o.params.sigma_normal)) return EXIT_USAGE;
+            break;
+        case OPT_SIGMA_P:
+            if (!parse_sigma("--sigma-position", optarg, &o.params.sigma_position))
+                return EXIT_USAGE;
+            break;
+        case OPT_MODE:
+            if (strcmp(optarg, "literal") == 0)
+                o.params.mode = EAW_MODE_LITERAL;
+            else
+                return usage_error("--mode: unknown mode '%s'%s (known: literal)", optarg, "");
+            break;
+        case OPT_ISA:
+            if (!parse_isa(optarg, &o.params.isa))
+                return usage_error("--isa: unknown instruction set '%s'%s (known: auto, "
+                                   "reference, scalar, avx2, avx512)",
+                                   optarg, "");
+            break;
+        case OPT_LAYER:
+            o.ov.layer = optarg;
+            break;
+        case OPT_COLOR:
+            o.ov.pass[EAW_AOV_COLOR] = optarg;
+            break;
+        case OPT_NORMAL:
+            o.ov.pass[EAW_AOV_NORMAL] = optarg;
+            break;
+        case OPT_POSITION:
+            o.ov.pass[EAW_AOV_POSITION] = optarg;
+            break;
+        case OPT_ALBEDO:
+            o.ov.pass[EAW_AOV_ALBEDO] = optarg;
+            break;
+        case OPT_NORMAL_FILE:
+            o.aov_file[EAW_AOV_NORMAL] = optarg;
+            break;
+        case OPT_POSITION_FILE:
+            o.aov_file[EAW_AOV_POSITION] = optarg;
+            break;
+        case OPT_ALBEDO_FILE:
+            o.aov_file[EAW_AOV_ALBEDO] = optarg;
+            break;
+        case OPT_LIST:
+            list = 1;
+            break;
+        case 'o':
+            output = optarg;
+            break;
+        case OPT_COMPRESSION:
+            if (!parse_compression(optarg, &o.wopts.compression))
+                return usage_error("--compression: unknown compression '%s'%s (known: none, rle, "
+                                   "zips, zip, piz, pxr24, b44, b44a, dwaa, dwab)",
+                                   optarg, "");
+            break;
+        case OPT_HALF:
+            o.half = 1;
+            break;
+        case OPT_ONLY_COLOR:
+            o.only_color = 1;
+            break;
+        case OPT_MAX_MEMORY:
+            if (!parse_size("--max-memory", optarg, &o.max_memory)) return EXIT_USAGE;
+            break;
+        case 'v':
+            verbose = 1;
+            break;
+        case 'q':
+            quiet = 1;
+            break;
+        case OPT_JSON:
+            json = 1;
+            break;
+        case 'h':
+            usage(stdout);
+            return EXIT_OK;
+        case 'V':
+            printf(PROG " %s\n", eaw_version());
+            return EXIT_OK;
+        case ':':
+            return usage_error("option '%s' needs a value%s", optname, "");
+        default:
+            return usage_error("unknown option '%s'%s", optname, "");
+        }
+    }
+    int nin = argc - optind;
+    if (nin == 0) return usage_error("no input file%s%s", "", "");
+    if (nin > 1) return usage_error("one input at a time; '%s' is extra%s", argv[optind + 1], "");
+    o.input = argv[optind];
+    if (!list && !output) return usage_error("no output: give -o OUTPUT.exr%s%s", "", "");
+    if (list && output) return usage_error("--list writes nothing; drop -o %s%s", output, "");
+    o.output = list ? NULL : output;
+    if (list) o.list_out = stdout;
+
+    eaw_denoise_stats st;
+    char err[2048];
+    const char *errfile = o.input;
+    eaw_result r = eaw_denoise_file(&o, &st, err, sizeof err, &errfile);
+    if (r != EAW_OK) {
+        fprintf(stderr, PROG ": %s: %s\n", errfile, err[0] ? err : eaw_result_string(r));
+        return r == EAW_ERR_ARG ? EXIT_USAGE : EXIT_FAILED;
+    }
+    if (list) return EXIT_OK;
+    if (verbose && !quiet) print_verbose(&o, &st);
+    if (json) eaw_denoise_json(stdout, &o, &st);
+    if (!quiet && !verbose && isatty(STDERR_FILENO))
+        fprintf(stderr, PROG ": %s -> %s (%dx%d, %d levels, %.2f s)\n", o.input, o.output, st.width,
+                st.height, o.params.levels, st.t_total);
+    return EXIT_OK;
+}
