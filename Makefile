@@ -41,7 +41,8 @@ CXX_OBJ = $(LIB_CXX:src/%.cpp=$(BUILD)/obj/%.o)
 TRACE_C = $(wildcard testdata-gen/*.c)
 TRACE_OBJ = $(TRACE_C:testdata-gen/%.c=$(BUILD)/obj/trace/%.o)
 
-BINS = $(BUILD)/eawdenoise $(BUILD)/eawdiff $(BUILD)/eawtrace
+BINS = $(BUILD)/eawdenoise $(if $(wildcard src/eawdiff.c),$(BUILD)/eawdiff) \
+       $(if $(TRACE_C),$(BUILD)/eawtrace)
 LIBA = $(BUILD)/libeaw.a
 
 .PHONY: all deps deps-check test test-farm demo bench testdata install uninstall clean fuzz

@@ -1,0 +1,95 @@
+# test_errors.sh: every CLI error gives the exact exit status and message, no output, input intact.
+. "$ROOT/tests/lib.sh"
+$PY "$ROOT/tests/cli/mkinputs.py" . || { echo "cannot make inputs"; exit 1; }
+printf 'this is not an EXR file\n' > notexr.exr
+INPUTS=$(ls *.exr)
+sum0=$(cat $INPUTS | md5sum)
+
+# no_output OUT: the failed run left neither OUT nor any temporary beside it.
+no_output() {
+    [ -e "$1" ] && fail "output $1 was left behind"
+    d=$(dirname "$1")
+    ls -a "$d" 2>/dev/null | grep -q 'eawtmp' && fail "temporary file left in $d"
+    return 0
+}
+
+expect_exit 1 "$EAWDENOISE" nosuch.exr -o out.exr &&
+    expect_msg "eawdenoise: nosuch.exr: " && expect_msg "No such file or directory"
+no_output out.exr
+
+expect_exit 1 "$EAWDENOISE" notexr.exr -o out.exr &&
+    expect_msg "eawdenoise: notexr.exr: " && expect_msg "not an OpenEXR file"
+no_output out.exr
+
+expect_exit 1 "$EAWDENOISE" nocolor.exr -o out.exr &&
+    expect_msg "eawdenoise: nocolor.exr: no colour channels" && expect_msg "passes in the file: N" &&
+    expect_msg "--color"
+no_output out.exr
+
+expect_exit 1 "$EAWDENOISE" twolayers.exr -o out.exr &&
+    expect_msg "eawdenoise: twolayers.exr: 2 view layers with colour (Bg, Fg); pick one with --layer NAME"
+no_output out.exr
+expect_exit 0 "$EAWDENOISE" twolayers.exr --layer Fg -o two_fg.exr
+expect_exit 1 "$EAWDENOISE" twolayers.exr --layer Nope -o out.exr &&
+    expect_msg "no view layer 'Nope' with colour; layers with colour: Bg, Fg"
+no_output out.exr
+
+expect_exit 1 "$EAWDENOISE" color.exr --normal-file normal_small.exr -o out.exr &&
+    expect_msg "eawdenoise: normal_small.exr: size 20x12 differs from the colour image's 40x24"
+no_output out.exr
+expect_exit 1 "$EAWDENOISE" color.exr --normal-file normal_offset.exr -o out.exr &&
+    expect_msg "eawdenoise: normal_offset.exr: data window (3,2)-(42,25) differs from the colour image's (0,0)-(39,23)"
+no_output out.exr
+expect_exit 1 "$EAWDENOISE" color.exr --normal-file nosuch.exr -o out.exr &&
+    expect_msg "eawdenoise: nosuch.exr: "
+no_output out.exr
+
+expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --bogus &&
+    expect_msg "eawdenoise: unknown option '--bogus'; see 'eawdenoise --help'"
+expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr -Z && expect_msg "unknown option '-Z'"
+expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --levels abc &&
+    expect_msg "eawdenoise: --levels: 'abc' is not a whole number from 1 to 30"
+expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --levels 31 && expect_msg "from 1 to 30"
+expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --sigma-color -1 &&
+    expect_msg "eawdenoise: --sigma-color: '-1' is not a positive number (or 'inf')"
+expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --sigma-normal nan && expect_msg "'nan' is not a positive"
+expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --sigma-position 1x && expect_msg "'1x' is not"
+expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --compression lzw &&
+    expect_msg "--compression: unknown compression 'lzw'"
+expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --max-memory lots &&
+    expect_msg "--max-memory: 'lots' is not a size"
+expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --mode magic && expect_msg "--mode: unknown mode 'magic'"
+expect_exit 2 "$EAWDENOISE" generic.exr -o && expect_msg "option '-o' needs a value"
+expect_exit 2 "$EAWDENOISE" generic.exr && expect_msg "no output: give -o OUTPUT.exr"
+expect_exit 2 "$EAWDENOISE" && expect_msg "no input file"
+expect_exit 2 "$EAWDENOISE" generic.exr color.exr -o out.exr && expect_msg "'color.exr' is extra"
+no_output out.exr
+
+# Output equal to an input, by name or through another path to the same file.
+expect_exit 2 "$EAWDENOISE" generic.exr -o generic.exr &&
+    expect_msg "eawdenoise: generic.exr: output would overwrite the input"
+expect_exit 2 "$EAWDENOISE" generic.exr -o ./generic.exr && expect_msg "output would overwrite the input"
+ln -s generic.exr link.exr
+expect_exit 2 "$EAWDENOISE" link.exr -o generic.exr && expect_msg "output would overwrite the input"
+expect_exit 2 "$EAWDENOISE" color.exr --normal-file normal.exr -o normal.exr &&
+    expect_msg "output would overwrite the normal input"
+
+# Unwritable output: a missing directory, and a file system that refuses new files.
+expect_exit 1 "$EAWDENOISE" generic.exr -o nodir/out.exr &&
+    expect_msg "eawdenoise: nodir/out.exr: "
+no_output nodir/out.exr
+expect_exit 1 "$EAWDENOISE" generic.exr -o /proc/eawtest.exr && expect_msg "eawdenoise: /proc/eawtest.exr: "
+no_output /proc/eawtest.exr
+
+# Memory limit refuses before decoding (40x24x9 floats = 34560 bytes).
+expect_exit 1 "$EAWDENOISE" generic.exr -o out.exr --max-memory 1K &&
+    expect_msg "eawdenoise: generic.exr: " && expect_msg "max-memory"
+no_output out.exr
+
+[ "$(cat $INPUTS | md5sum)" = "$sum0" ] || fail "an input file changed"
+
+# --help and --version go to stdout with exit 0.
+expect_exit 0 "$EAWDENOISE" --help && expect_msg "Usage: eawdenoise INPUT.exr -o OUTPUT.exr"
+[ -n "$("$EAWDENOISE" --help 2>/dev/null)" ] || fail "--help wrote nothing to stdout"
+expect_exit 0 "$EAWDENOISE" --version && expect_msg "eawdenoise 0.1.0"
+finish
