@@ -86,6 +86,11 @@ eaw_result eaw_exr_write(const char *path, const eaw_part *parts, int nparts, co
                          const eaw_write_options *opts, const eaw_attr *attrs, int nattrs,
                          char *err, size_t errlen);
 
+/* Reads a header attribute of an open file's part into out (kind 0 = m44f, 1 = string,
+ * 2 = float; out->name = name; out->s stays valid until eaw_exr_close). EAW_ERR_CHANNELS if
+ * there is no such attribute, EAW_ERR_UNSUPPORTED if it has another type. */
+eaw_result eaw_exr_get_attr(const eaw_exr *f, int part, const char *name, eaw_attr *out);
+
 /* Helpers to build parts for writing (tracer, tests). */
 eaw_result eaw_part_init(eaw_part *p, const char *name, int width, int height, int nchannels);
 /* Sets channel i's name and type and allocates its zeroed plane. */

@@ -1,0 +1,1138 @@
+/* exrio.c: OpenEXR reading and writing through OpenEXRCore (the only file that includes openexr.h).
+ */
+#include "exrio.h"
+
+#include <openexr.h>
+
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <omp.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* The file behind a context: our own pread/pwrite stream, so that failures keep their errno,
+ * and the last message OpenEXRCore reported, so that nothing goes to stderr. */
+typedef struct stream {
+    int fd;
+    int64_t size;
+    int io_errno; /* first failed read/write */
+    char msg[256];
+} stream;
+
+/* What eaw_exr.ctx points to. */
+typedef struct reader {
+    exr_context_t ctx;
+    stream st;
+} reader;
+
+#define EXR_MAGIC 20000630 /* OpenEXR file layout: first 4 bytes, little-endian */
+
+static void set_err(char *err, size_t errlen, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+static void set_err(char *err, size_t errlen, const char *fmt, ...)
+{
+    if (!err || errlen == 0) return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, errlen, fmt, ap);
+    va_end(ap);
+    for (char *c = err; *c; c++)
+        if (*c == '\n' || *c == '\r') *c = ' ';
+}
+
+/* The library's message made to fit ours: one line, lower-case start. */
+static const char *lib_msg(stream *st, exr_result_t rv)
+{
+    if (!st->msg[0]) snprintf(st->msg, sizeof st->msg, "%s", exr_get_default_error_message(rv));
+    for (char *c = st->msg; *c; c++)
+        if (*c == '\n' || *c == '\r') *c = ' ';
+    if (st->msg[0] >= 'A' && st->msg[0] <= 'Z' && !(st->msg[1] >= 'A' && st->msg[1] <= 'Z'))
+        st->msg[0] = (char)(st->msg[0] - 'A' + 'a');
+    return st->msg;
+}
+
+static void on_error(exr_const_context_t ctxt, exr_result_t code, const char *msg)
+{
+    void *ud = NULL;
+    if (exr_get_user_data(ctxt, &ud) != EXR_ERR_SUCCESS || !ud) return;
+    stream *st = ud;
+#pragma omp critical(eaw_exr_msg)
+    {
+        /* The first message of an operation is the cause; later ones are consequences. */
+        if (!st->msg[0])
+            snprintf(st->msg, sizeof st->msg, "%s",
+                     msg ? msg : exr_get_default_error_message(code));
+    }
+}
+
+static int64_t stream_read(exr_const_context_t ctxt, void *ud, void *buf, uint64_t sz, uint64_t off,
+                           exr_stream_error_func_ptr_t ecb)
+{
+    stream *st = ud;
+    uint8_t *p = buf;
+    uint64_t done = 0;
+    (void)ctxt;
+    (void)ecb;
+    while (done < sz) {
+        ssize_t n = pread(st->fd, p + done, (size_t)(sz - done), (off_t)(off + done));
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            if (!st->io_errno) st->io_errno = errno;
+            return -1;
+        }
+        if (n == 0) break;
+        done += (uint64_t)n;
+    }
+    return (int64_t)done;
+}
+
+static int64_t stream_size(exr_const_context_t ctxt, void *ud)
+{
+    (void)ctxt;
+    return ((stream *)ud)->size;
+}
+
+static int64_t stream_write(exr_const_context_t ctxt, void *ud, const void *buf, uint64_t sz,
+                            uint64_t off, exr_stream_error_func_ptr_t ecb)
+{
+    stream *st = ud;
+    const uint8_t *p = buf;
+    uint64_t done = 0;
+    (void)ctxt;
+    (void)ecb;
+    while (done < sz) {
+        ssize_t n = pwrite(st->fd, p + done, (size_t)(sz - done), (off_t)(off + done));
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            if (!st->io_errno) st->io_errno = errno;
+            return -1;
+        }
+        if (n == 0) {
+            if (!st->io_errno) st->io_errno = ENOSPC;
+            return -1;
+        }
+        done += (uint64_t)n;
+    }
+    return (int64_t)done;
+}
+
+static exr_context_initializer_t initializer(stream *st)
+{
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.error_handler_fn = on_error;
+    init.user_data = st;
+    init.read_fn = stream_read;
+    init.size_fn = stream_size;
+    init.write_fn = stream_write;
+    return init;
+}
+
+static char *dup_str(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (d) memcpy(d, s, n);
+    return d;
+}
+
+/* ---------------------------------------------------------------- reading */
+
+static int has_attr(exr_const_context_t ctx, int part, const char *name)
+{
+    const exr_attribute_t *a = NULL;
+    return exr_get_attribute_by_name(ctx, part, name, &a) == EXR_ERR_SUCCESS && a;
+}
+
+/* Checks one part's header; fills its size figures without allocating. */
+static eaw_result check_part(exr_const_context_t ctx, stream *st, int i, int nparts, int64_t *w,
+                             int64_t *h, int *nch, char *err, size_t errlen)
+{
+    exr_storage_t storage;
+    exr_result_t rv = exr_get_storage(ctx, i, &storage);
+    if (rv != EXR_ERR_SUCCESS) {
+        set_err(err, errlen, "corrupt header: %s", lib_msg(st, rv));
+        return EAW_ERR_FORMAT;
+    }
+    if (storage == EXR_STORAGE_DEEP_SCANLINE || storage == EXR_STORAGE_DEEP_TILED) {
+        set_err(err, errlen, "part %d holds deep data, which is not supported", i);
+        return EAW_ERR_UNSUPPORTED;
+    }
+    if (storage != EXR_STORAGE_SCANLINE && storage != EXR_STORAGE_TILED) {
+        set_err(err, errlen, "part %d has an unknown storage type", i);
+        return EAW_ERR_FORMAT;
+    }
+    if (has_attr(ctx, i, "multiView")) {
+        set_err(err, errlen,
+                "multi-view file (multiView attribute), which is not supported; split the views "
+                "into separate files");
+        return EAW_ERR_UNSUPPORTED;
+    }
+    if (has_attr(ctx, i, "view")) {
+        set_err(err, errlen,
+                "multi-view file (%s has a view attribute), which is not supported; split the "
+                "views into separate files",
+                nparts > 1 ? "a part" : "the image");
+        return EAW_ERR_UNSUPPORTED;
+    }
+    exr_attr_box2i_t dw;
+    const exr_attr_chlist_t *cl = NULL;
+    if ((rv = exr_get_data_window(ctx, i, &dw)) != EXR_ERR_SUCCESS ||
+        (rv = exr_get_channels(ctx, i, &cl)) != EXR_ERR_SUCCESS || !cl) {
+        set_err(err, errlen, "corrupt header: %s", lib_msg(st, rv));
+        return EAW_ERR_FORMAT;
+    }
+    *w = (int64_t)dw.max.x - dw.min.x + 1;
+    *h = (int64_t)dw.max.y - dw.min.y + 1;
+    if (*w < 1 || *h < 1) {
+        set_err(err, errlen, "corrupt header: empty or inverted data window in part %d", i);
+        return EAW_ERR_FORMAT;
+    }
+    if (*w > INT_MAX || *h > INT_MAX) {
+        set_err(err, errlen, "data window %lldx%lld is too large", (long long)*w, (long long)*h);
+        return EAW_ERR_LIMIT;
+    }
+    for (int c = 0; c < cl->num_channels; c++) {
+        const exr_attr_chlist_entry_t *e = &cl->entries[c];
+        if (e->x_sampling != 1 || e->y_sampling != 1) {
+            set_err(err, errlen,
+                    "channel '%s' is subsampled (x/y sampling %d/%d), which is not supported",
+                    e->name.str, e->x_sampling, e->y_sampling);
+            return EAW_ERR_UNSUPPORTED;
+        }
+        if (e->pixel_type != EXR_PIXEL_UINT && e->pixel_type != EXR_PIXEL_HALF &&
+            e->pixel_type != EXR_PIXEL_FLOAT) {
+            set_err(err, errlen, "corrupt header: channel '%s' has an unknown pixel type",
+                    e->name.str);
+            return EAW_ERR_FORMAT;
+        }
+    }
+    *nch = cl->num_channels;
+    return EAW_OK;
+}
+
+static eaw_result fill_part(exr_const_context_t ctx, int i, eaw_part *p)
+{
+    const char *name = NULL;
+    exr_attr_box2i_t dw, dispw;
+    const exr_attr_chlist_t *cl = NULL;
+    exr_storage_t storage;
+    exr_compression_t comp = EXR_COMPRESSION_NONE;
+    exr_get_storage(ctx, i, &storage);
+    exr_get_data_window(ctx, i, &dw);
+    if (exr_get_display_window(ctx, i, &dispw) != EXR_ERR_SUCCESS) dispw = dw;
+    exr_get_channels(ctx, i, &cl);
+    exr_get_compression(ctx, i, &comp);
+    if (exr_get_name(ctx, i, &name) == EXR_ERR_SUCCESS && name) {
+        p->name = dup_str(name);
+        if (!p->name) return EAW_ERR_NOMEM;
+    }
+    p->data_window[0] = dw.min.x;
+    p->data_window[1] = dw.min.y;
+    p->data_window[2] = dw.max.x;
+    p->data_window[3] = dw.max.y;
+    p->display_window[0] = dispw.min.x;
+    p->display_window[1] = dispw.min.y;
+    p->display_window[2] = dispw.max.x;
+    p->display_window[3] = dispw.max.y;
+    p->width = dw.max.x - dw.min.x + 1;
+    p->height = dw.max.y - dw.min.y + 1;
+    p->tiled = storage == EXR_STORAGE_TILED;
+    p->compression = (int)comp;
+    p->channels = calloc((size_t)(cl->num_channels ? cl->num_channels : 1), sizeof *p->channels);
+    if (!p->channels) return EAW_ERR_NOMEM;
+    p->nchannels = cl->num_channels;
+    for (int c = 0; c < cl->num_channels; c++) {
+        const exr_attr_chlist_entry_t *e = &cl->entries[c];
+        eaw_channel *ch = &p->channels[c];
+        ch->name = dup_str(e->name.str);
+        if (!ch->name) return EAW_ERR_NOMEM;
+        ch->type = (eaw_pixel_type)e->pixel_type;
+        ch->x_sampling = e->x_sampling;
+        ch->y_sampling = e->y_sampling;
+        ch->p_linear = e->p_linear;
+    }
+    return EAW_OK;
+}
+
+eaw_result eaw_exr_open(const char *path, size_t max_bytes, eaw_exr **out, char *err, size_t errlen)
+{
+    if (err && errlen) err[0] = '\0';
+    if (!out) return EAW_ERR_ARG;
+    *out = NULL;
+    if (!path || !*path) {
+        set_err(err, errlen, "no file name given");
+        return EAW_ERR_ARG;
+    }
+    reader *r = calloc(1, sizeof *r);
+    eaw_exr *f = calloc(1, sizeof *f);
+    if (!r || !f) {
+        free(r);
+        free(f);
+        set_err(err, errlen, "out of memory");
+        return EAW_ERR_NOMEM;
+    }
+    f->ctx = r;
+    r->st.fd = open(path, O_RDONLY | O_CLOEXEC);
+    eaw_result res = EAW_OK;
+    struct stat sb;
+    if (r->st.fd < 0) {
+        set_err(err, errlen, "cannot open: %s", strerror(errno));
+        free(r);
+        free(f);
+        return EAW_ERR_IO;
+    }
+    if (fstat(r->st.fd, &sb) != 0) {
+        set_err(err, errlen, "cannot open: %s", strerror(errno));
+        res = EAW_ERR_IO;
+        goto fail;
+    }
+    if (S_ISDIR(sb.st_mode)) {
+        set_err(err, errlen, "cannot read: %s", strerror(EISDIR));
+        res = EAW_ERR_IO;
+        goto fail;
+    }
+    if (!S_ISREG(sb.st_mode)) {
+        set_err(err, errlen, "cannot read: not a regular file");
+        res = EAW_ERR_IO;
+        goto fail;
+    }
+    r->st.size = (int64_t)sb.st_size;
+    {
+        uint8_t magic[4];
+        int64_t n = stream_read(NULL, &r->st, magic, 4, 0, NULL);
+        if (n < 0) {
+            set_err(err, errlen, "cannot read: %s", strerror(r->st.io_errno));
+            res = EAW_ERR_IO;
+            goto fail;
+        }
+        uint32_t m = n == 4 ? (uint32_t)magic[0] | (uint32_t)magic[1] << 8 |
+                                  (uint32_t)magic[2] << 16 | (uint32_t)magic[3] << 24
+                            : 0;
+        if (m != EXR_MAGIC) {
+            set_err(err, errlen, "not an OpenEXR file (%s)",
+                    n < 4 ? "shorter than the magic number" : "bad magic number");
+            res = EAW_ERR_FORMAT;
+            goto fail;
+        }
+    }
+    f->path = dup_str(path);
+    if (!f->path) {
+        res = EAW_ERR_NOMEM;
+        set_err(err, errlen, "out of memory");
+        goto fail;
+    }
+    {
+        exr_context_initializer_t init = initializer(&r->st);
+        init.write_fn = NULL;
+        exr_result_t rv = exr_start_read(&r->ctx, path, &init);
+        if (rv != EXR_ERR_SUCCESS) {
+            if (r->st.io_errno) {
+                set_err(err, errlen, "cannot read: %s", strerror(r->st.io_errno));
+                res = EAW_ERR_IO;
+            } else if (rv == EXR_ERR_OUT_OF_MEMORY) {
+                set_err(err, errlen, "out of memory reading the header");
+                res = EAW_ERR_NOMEM;
+            } else {
+                set_err(err, errlen, "corrupt or truncated header: %s", lib_msg(&r->st, rv));
+                res = EAW_ERR_FORMAT;
+            }
+            goto fail;
+        }
+    }
+    int nparts = 0;
+    if (exr_get_count(r->ctx, &nparts) != EXR_ERR_SUCCESS || nparts < 1) {
+        set_err(err, errlen, "corrupt header: no parts");
+        res = EAW_ERR_FORMAT;
+        goto fail;
+    }
+    /* First pass: validate and size everything before allocating any pixel-sized memory. */
+    uint64_t total = 0;
+    int64_t bw = 0, bh = 0;
+    for (int i = 0; i < nparts; i++) {
+        int64_t w, h;
+        int nch;
+        res = check_part(r->ctx, &r->st, i, nparts, &w, &h, &nch, err, errlen);
+        if (res != EAW_OK) goto fail;
+        uint64_t bytes;
+        if (__builtin_mul_overflow((uint64_t)w, (uint64_t)h, &bytes) ||
+            __builtin_mul_overflow(bytes, (uint64_t)nch * 4u, &bytes) ||
+            __builtin_add_overflow(total, bytes, &total))
+            total = UINT64_MAX;
+        if (w * h > bw * bh) bw = w, bh = h;
+    }
+    if ((max_bytes && total > max_bytes) || total > (uint64_t)SIZE_MAX / 2) {
+        double gib = 1024.0 * 1024.0 * 1024.0;
+        if (max_bytes)
+            set_err(err, errlen,
+                    "data window %lldx%lld%s needs %.3g GiB, above --max-memory %.3g GiB",
+                    (long long)bw, (long long)bh, nparts > 1 ? " (largest part)" : "",
+                    (double)total / gib, (double)max_bytes / gib);
+        else
+            set_err(err, errlen, "data window %lldx%lld is too large", (long long)bw,
+                    (long long)bh);
+        res = EAW_ERR_LIMIT;
+        goto fail;
+    }
+    f->parts = calloc((size_t)nparts, sizeof *f->parts);
+    if (!f->parts) {
+        res = EAW_ERR_NOMEM;
+        set_err(err, errlen, "out of memory");
+        goto fail;
+    }
+    f->nparts = nparts;
+    for (int i = 0; i < nparts; i++) {
+        res = fill_part(r->ctx, i, &f->parts[i]);
+        if (res != EAW_OK) {
+            set_err(err, errlen, "out of memory");
+            goto fail;
+        }
+    }
+    *out = f;
+    return EAW_OK;
+fail:
+    eaw_exr_close(f);
+    return res;
+}
+
+int eaw_exr_find(const eaw_part *p, const char *name)
+{
+    if (!p || !name) return -1;
+    for (int i = 0; i < p->nchannels; i++)
+        if (p->channels[i].name && strcmp(p->channels[i].name, name) == 0) return i;
+    return -1;
+}
+
+/* Decodes the chunks of one part into the planes of the channels flagged in want.
+ * OpenEXRCore 3.1.5's specialised unpackers for 3- and 4-channel all-HALF parts ignore
+ * decode_to_ptr == NULL (SIGSEGV, DESIGN) and are only chosen when every filled channel has
+ * the same output type and pixel stride; in such parts channel 0 is decoded with a pixel
+ * stride of 8 into a scratch buffer (then copied) and unwanted channels into scratch, which
+ * sends the part through the generic unpacker. */
+static eaw_result decode_part(reader *r, int pi, eaw_part *p, const unsigned char *want, char *err,
+                              size_t errlen)
+{
+    exr_context_t ctx = r->ctx;
+    exr_storage_t storage;
+    exr_get_storage(ctx, pi, &storage);
+    int tiled = storage == EXR_STORAGE_TILED;
+    int lpc = 1, tw = 0, th = 0, ntx = 1, nty = 1;
+    long nchunks;
+    exr_result_t rv;
+    if (tiled) {
+        if ((rv = exr_get_tile_sizes(ctx, pi, 0, 0, &tw, &th)) != EXR_ERR_SUCCESS || tw < 1 ||
+            th < 1) {
+            set_err(err, errlen, "corrupt header: bad tile description");
+            return EAW_ERR_FORMAT;
+        }
+        ntx = (int)(((int64_t)p->width + tw - 1) / tw);
+        nty = (int)(((int64_t)p->height + th - 1) / th);
+        nchunks = (long)ntx * nty;
+    } else {
+        if (exr_get_scanlines_per_chunk(ctx, pi, &lpc) != EXR_ERR_SUCCESS || lpc < 1) {
+            set_err(err, errlen, "corrupt header: bad scanlines per chunk");
+            return EAW_ERR_FORMAT;
+        }
+        nchunks = (long)(((int64_t)p->height + lpc - 1) / lpc);
+    }
+    int allhalf = 1;
+    for (int c = 0; c < p->nchannels; c++)
+        if (p->channels[c].type != EAW_PIXEL_HALF) allhalf = 0;
+    int special = allhalf && (p->nchannels == 3 || p->nchannels == 4);
+    size_t chunk_px = tiled ? (size_t)tw * (size_t)th : (size_t)lpc * (size_t)p->width;
+    const size_t W = (size_t)p->width;
+    int failed = 0;
+    eaw_result res = EAW_OK;
+    r->st.msg[0] = '\0';
+
+#pragma omp parallel
+    {
+        exr_decode_pipeline_t dec = EXR_DECODE_PIPELINE_INITIALIZER;
+        int inited = 0;
+        float *scratch0 = NULL, *scratchu = NULL;
+        if (special) {
+            scratch0 = malloc(chunk_px * 2 * sizeof(float));
+            scratchu = malloc(chunk_px * sizeof(float));
+            if (!scratch0 || !scratchu) {
+#pragma omp atomic write
+                failed = 1;
+            }
+        }
+#pragma omp for schedule(dynamic, 1)
+        for (long k = 0; k < nchunks; k++) {
+            int stop;
+#pragma omp atomic read
+            stop = failed;
+            if (stop) continue;
+            exr_chunk_info_t ci;
+            size_t x0, y0;
+            if (tiled) {
+                int tx = (int)(k % ntx), ty = (int)(k / ntx);
+                rv = exr_read_tile_chunk_info(ctx, pi, tx, ty, 0, 0, &ci);
+                x0 = (size_t)tx * (size_t)tw;
+                y0 = (size_t)ty * (size_t)th;
+            } else {
+                rv = exr_read_scanline_chunk_info(ctx, pi, p->data_window[1] + (int)(k * lpc), &ci);
+                x0 = 0;
+                y0 = (size_t)k * (size_t)lpc;
+            }
+            if (rv == EXR_ERR_SUCCESS) {
+                if (!inited) {
+                    rv = exr_decoding_initialize(ctx, pi, &ci, &dec);
+                    inited = rv == EXR_ERR_SUCCESS;
+                } else {
+                    rv = exr_decoding_update(ctx, pi, &ci, &dec);
+                }
+            }
+            if (rv == EXR_ERR_SUCCESS && (size_t)ci.width * (size_t)ci.height > chunk_px)
+                rv = EXR_ERR_CORRUPT_CHUNK;
+            if (rv == EXR_ERR_SUCCESS) {
+                for (int c = 0; c < dec.channel_count && c < p->nchannels; c++) {
+                    exr_coding_channel_info_t *cc = &dec.channels[c];
+                    eaw_channel *ch = &p->channels[c];
+                    cc->user_bytes_per_element = 4;
+                    cc->user_data_type =
+                        ch->type == EAW_PIXEL_UINT ? EXR_PIXEL_UINT : EXR_PIXEL_FLOAT;
+                    if (special && c == 0) {
+                        cc->decode_to_ptr = (uint8_t *)scratch0;
+                        cc->user_pixel_stride = 8;
+                        cc->user_line_stride = 8 * ci.width;
+                    } else if (want[c]) {
+                        void *plane =
+                            ch->type == EAW_PIXEL_UINT ? (void *)ch->udata : (void *)ch->data;
+                        cc->decode_to_ptr = (uint8_t *)plane + 4 * (y0 * W + x0);
+                        cc->user_pixel_stride = 4;
+                        cc->user_line_stride = (int32_t)(4 * W);
+                    } else if (special) {
+                        cc->decode_to_ptr = (uint8_t *)scratchu;
+                        cc->user_pixel_stride = 4;
+                        cc->user_line_stride = 4 * ci.width;
+                    } else {
+                        cc->decode_to_ptr = NULL;
+                    }
+                }
+                /* Every chunk: a chunk stored uncompressed picks a different read path. */
+                rv = exr_decoding_choose_default_routines(ctx, pi, &dec);
+            }
+            if (rv == EXR_ERR_SUCCESS) rv = exr_decoding_run(ctx, pi, &dec);
+            if (rv == EXR_ERR_SUCCESS && special && want[0]) {
+                float *dst = p->channels[0].data;
+                for (int y = 0; y < ci.height; y++)
+                    for (int x = 0; x < ci.width; x++)
+                        dst[(y0 + (size_t)y) * W + x0 + (size_t)x] =
+                            scratch0[2 * ((size_t)y * (size_t)ci.width + (size_t)x)];
+            }
+            if (rv != EXR_ERR_SUCCESS) {
+#pragma omp critical(eaw_exr_fail)
+                {
+                    if (!failed) {
+                        if (r->st.io_errno) {
+                            set_err(err, errlen, "cannot read: %s", strerror(r->st.io_errno));
+                            res = EAW_ERR_IO;
+                        } else if (rv == EXR_ERR_OUT_OF_MEMORY) {
+                            set_err(err, errlen, "out of memory decoding");
+                            res = EAW_ERR_NOMEM;
+                        } else {
+                            set_err(err, errlen, "corrupt or truncated data in part %d: %s", pi,
+                                    lib_msg(&r->st, rv));
+                            res = EAW_ERR_FORMAT;
+                        }
+                    }
+#pragma omp atomic write
+                    failed = 1;
+                }
+            }
+        }
+        if (inited) exr_decoding_destroy(ctx, &dec);
+        free(scratch0);
+        free(scratchu);
+    }
+    if (failed && res == EAW_OK) {
+        set_err(err, errlen, "out of memory decoding");
+        res = EAW_ERR_NOMEM;
+    }
+    return res;
+}
+
+eaw_result eaw_exr_load(eaw_exr *f, int part, const char *const *names, int nnames, char *err,
+                        size_t errlen)
+{
+    if (err && errlen) err[0] = '\0';
+    if (!f || !f->ctx || part < 0 || part >= f->nparts || (names && nnames < 0)) {
+        set_err(err, errlen, "invalid arguments to the EXR loader");
+        return EAW_ERR_ARG;
+    }
+    reader *r = f->ctx;
+    eaw_part *p = &f->parts[part];
+    unsigned char *want = calloc((size_t)(p->nchannels ? p->nchannels : 1), 1);
+    if (!want) {
+        set_err(err, errlen, "out of memory");
+        return EAW_ERR_NOMEM;
+    }
+    if (!names) {
+        memset(want, 1, (size_t)p->nchannels);
+    } else {
+        for (int i = 0; i < nnames; i++) {
+            int c = eaw_exr_find(p, names[i]);
+            if (c < 0) {
+                set_err(err, errlen, "no channel '%s' in %s%s", names[i],
+                        p->name ? "part " : "the file", p->name ? p->name : "");
+                free(want);
+                return EAW_ERR_CHANNELS;
+            }
+            want[c] = 1;
+        }
+    }
+    int any = 0;
+    size_t n = (size_t)p->width * (size_t)p->height;
+    eaw_result res = EAW_OK;
+    for (int c = 0; c < p->nchannels; c++) {
+        eaw_channel *ch = &p->channels[c];
+        if (!want[c]) continue;
+        if (ch->data || ch->udata) {
+            want[c] = 0;
+            continue;
+        }
+        if (ch->type == EAW_PIXEL_UINT)
+            ch->udata = malloc(n * sizeof(uint32_t));
+        else
+            ch->data = malloc(n * sizeof(float));
+        if (!ch->data && !ch->udata) {
+            res = EAW_ERR_NOMEM;
+            set_err(err, errlen, "out of memory for channel '%s'", ch->name);
+            break;
+        }
+        any = 1;
+    }
+    if (res == EAW_OK && any &&
+        (p->compression == EXR_COMPRESSION_DWAA || p->compression == EXR_COMPRESSION_DWAB)) {
+        set_err(err, errlen, "%s compression cannot be decoded by OpenEXRCore 3.1",
+                p->compression == EXR_COMPRESSION_DWAA ? "DWAA" : "DWAB");
+        res = EAW_ERR_UNSUPPORTED;
+    }
+    if (res == EAW_OK && any) res = decode_part(r, part, p, want, err, errlen);
+    if (res != EAW_OK) {
+        for (int c = 0; c < p->nchannels; c++) {
+            if (!want[c]) continue;
+            free(p->channels[c].data);
+            free(p->channels[c].udata);
+            p->channels[c].data = NULL;
+            p->channels[c].udata = NULL;
+        }
+    }
+    free(want);
+    return res;
+}
+
+void eaw_exr_close(eaw_exr *f)
+{
+    if (!f) return;
+    reader *r = f->ctx;
+    if (r) {
+        if (r->ctx) exr_finish(&r->ctx);
+        if (r->st.fd >= 0) close(r->st.fd);
+        free(r);
+    }
+    for (int i = 0; i < f->nparts; i++)
+        eaw_part_free(&f->parts[i]);
+    free(f->parts);
+    free(f->path);
+    free(f);
+}
+
+/* ---------------------------------------------------------------- writing */
+
+void eaw_write_options_default(eaw_write_options *o)
+{
+    if (!o) return;
+    o->compression = EXR_COMPRESSION_ZIP;
+    o->half = 0;
+    o->threads = 0;
+}
+
+/* Attributes the writer sets itself or that describe the source's storage, not the image. */
+static int attr_not_copied(const char *name, int out_compression)
+{
+    static const char *const skip[] = {
+        "channels",
+        "compression",
+        "dataWindow",
+        "displayWindow",
+        "lineOrder",
+        "pixelAspectRatio",
+        "screenWindowCenter",
+        "screenWindowWidth",
+        "tiles",
+        "chunkCount",
+        "type",
+        "name",
+        "version",
+        "maxSamplesPerPixel",
+        "view",
+        "multiView",
+        "preview",
+    };
+    for (size_t i = 0; i < sizeof skip / sizeof skip[0]; i++)
+        if (strcmp(name, skip[i]) == 0) return 1;
+    if (strcmp(name, "dwaCompressionLevel") == 0)
+        return out_compression != EXR_COMPRESSION_DWAA && out_compression != EXR_COMPRESSION_DWAB;
+    return 0;
+}
+
+static exr_result_t copy_attr(exr_context_t ctx, int pi, const exr_attribute_t *a)
+{
+    const char *n = a->name;
+    switch (a->type) {
+    case EXR_ATTR_BOX2I:
+        return exr_attr_set_box2i(ctx, pi, n, a->box2i);
+    case EXR_ATTR_BOX2F:
+        return exr_attr_set_box2f(ctx, pi, n, a->box2f);
+    case EXR_ATTR_CHROMATICITIES:
+        return exr_attr_set_chromaticities(ctx, pi, n, a->chromaticities);
+    case EXR_ATTR_DOUBLE:
+        return exr_attr_set_double(ctx, pi, n, a->d);
+    case EXR_ATTR_ENVMAP:
+        return exr_attr_set_envmap(ctx, pi, n, (exr_envmap_t)a->uc);
+    case EXR_ATTR_FLOAT:
+        return exr_attr_set_float(ctx, pi, n, a->f);
+    case EXR_ATTR_FLOAT_VECTOR:
+        return exr_attr_set_float_vector(ctx, pi, n, a->floatvector->length, a->floatvector->arr);
+    case EXR_ATTR_INT:
+        return exr_attr_set_int(ctx, pi, n, a->i);
+    case EXR_ATTR_KEYCODE:
+        return exr_attr_set_keycode(ctx, pi, n, a->keycode);
+    case EXR_ATTR_M33F:
+        return exr_attr_set_m33f(ctx, pi, n, a->m33f);
+    case EXR_ATTR_M33D:
+        return exr_attr_set_m33d(ctx, pi, n, a->m33d);
+    case EXR_ATTR_M44F:
+        return exr_attr_set_m44f(ctx, pi, n, a->m44f);
+    case EXR_ATTR_M44D:
+        return exr_attr_set_m44d(ctx, pi, n, a->m44d);
+    case EXR_ATTR_RATIONAL:
+        return exr_attr_set_rational(ctx, pi, n, a->rational);
+    case EXR_ATTR_STRING:
+        return exr_attr_set_string(ctx, pi, n, a->string->str ? a->string->str : "");
+    case EXR_ATTR_STRING_VECTOR: {
+        int32_t ns = a->stringvector->n_strings;
+        const char **sv = malloc(sizeof(char *) * (size_t)(ns > 0 ? ns : 1));
+        if (!sv) return EXR_ERR_OUT_OF_MEMORY;
+        for (int32_t s = 0; s < ns; s++)
+            sv[s] = a->stringvector->strings[s].str ? a->stringvector->strings[s].str : "";
+        exr_result_t rv = exr_attr_set_string_vector(ctx, pi, n, ns, sv);
+        free(sv);
+        return rv;
+    }
+    case EXR_ATTR_TIMECODE:
+        return exr_attr_set_timecode(ctx, pi, n, a->timecode);
+    case EXR_ATTR_V2I:
+        return exr_attr_set_v2i(ctx, pi, n, a->v2i);
+    case EXR_ATTR_V2F:
+        return exr_attr_set_v2f(ctx, pi, n, a->v2f);
+    case EXR_ATTR_V2D:
+        return exr_attr_set_v2d(ctx, pi, n, a->v2d);
+    case EXR_ATTR_V3I:
+        return exr_attr_set_v3i(ctx, pi, n, a->v3i);
+    case EXR_ATTR_V3F:
+        return exr_attr_set_v3f(ctx, pi, n, a->v3f);
+    case EXR_ATTR_V3D:
+        return exr_attr_set_v3d(ctx, pi, n, a->v3d);
+    case EXR_ATTR_OPAQUE:
+        if (a->opaque && a->opaque->packed_data && a->opaque->size > 0)
+            return exr_attr_set_user(ctx, pi, n, a->type_name, a->opaque->size,
+                                     a->opaque->packed_data);
+        return EXR_ERR_SUCCESS;
+    default: /* chlist, compression, lineorder, tiledesc, preview: storage, not image */
+        return EXR_ERR_SUCCESS;
+    }
+}
+
+static exr_result_t copy_attrs(exr_context_t ctx, int pi, exr_const_context_t sctx, int spi,
+                               int compression)
+{
+    int32_t na = 0;
+    exr_result_t rv = exr_get_attribute_count(sctx, spi, &na);
+    if (rv != EXR_ERR_SUCCESS) return rv;
+    for (int32_t i = 0; i < na; i++) {
+        const exr_attribute_t *a = NULL, *have = NULL;
+        if (exr_get_attribute_by_index(sctx, spi, EXR_ATTR_LIST_FILE_ORDER, i, &a) !=
+                EXR_ERR_SUCCESS ||
+            !a)
+            continue;
+        if (attr_not_copied(a->name, compression)) continue;
+        if (exr_get_attribute_by_name(ctx, pi, a->name, &have) == EXR_ERR_SUCCESS && have)
+            continue; /* set already: ours win */
+        rv = copy_attr(ctx, pi, a);
+        if (rv != EXR_ERR_SUCCESS) return rv;
+    }
+    return EXR_ERR_SUCCESS;
+}
+
+static int same_file(const char *path, const eaw_exr *src)
+{
+    struct stat a, b;
+    if (stat(path, &a) != 0) return 0;
+    const reader *r = src->ctx;
+    if (r && r->st.fd >= 0 && fstat(r->st.fd, &b) == 0 && a.st_dev == b.st_dev &&
+        a.st_ino == b.st_ino)
+        return 1;
+    if (src->path && stat(src->path, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino)
+        return 1;
+    int same = 0;
+    char *ra = realpath(path, NULL), *rb = src->path ? realpath(src->path, NULL) : NULL;
+    if (ra && rb && strcmp(ra, rb) == 0) same = 1;
+    free(ra);
+    free(rb);
+    return same;
+}
+
+static eaw_result check_parts(const eaw_part *parts, int nparts, char *err, size_t errlen)
+{
+    if (!parts || nparts < 1) {
+        set_err(err, errlen, "nothing to write");
+        return EAW_ERR_ARG;
+    }
+    for (int i = 0; i < nparts; i++) {
+        const eaw_part *p = &parts[i];
+        const int *dw = p->data_window;
+        if (p->width < 1 || p->height < 1 || p->nchannels < 1 || !p->channels ||
+            (int64_t)dw[2] - dw[0] + 1 != p->width || (int64_t)dw[3] - dw[1] + 1 != p->height) {
+            set_err(err, errlen, "part %d: bad size, data window or channel count", i);
+            return EAW_ERR_ARG;
+        }
+        if (p->display_window[2] < p->display_window[0] ||
+            p->display_window[3] < p->display_window[1]) {
+            set_err(err, errlen, "part %d: bad display window", i);
+            return EAW_ERR_ARG;
+        }
+        for (int c = 0; c < p->nchannels; c++) {
+            const eaw_channel *ch = &p->channels[c];
+            if (!ch->name || !*ch->name || strlen(ch->name) > 255) {
+                set_err(err, errlen, "part %d: channel %d has no usable name", i, c);
+                return EAW_ERR_ARG;
+            }
+            if ((ch->type == EAW_PIXEL_UINT && !ch->udata) ||
+                (ch->type != EAW_PIXEL_UINT && !ch->data) ||
+                (ch->type != EAW_PIXEL_UINT && ch->type != EAW_PIXEL_HALF &&
+                 ch->type != EAW_PIXEL_FLOAT)) {
+                set_err(err, errlen, "channel '%s' has no data of its type", ch->name);
+                return EAW_ERR_ARG;
+            }
+            for (int d = 0; d < c; d++)
+                if (strcmp(p->channels[d].name, ch->name) == 0) {
+                    set_err(err, errlen, "channel '%s' appears twice", ch->name);
+                    return EAW_ERR_ARG;
+                }
+        }
+        for (int j = 0; j < i && nparts > 1; j++)
+            if (p->name && parts[j].name && strcmp(p->name, parts[j].name) == 0) {
+                set_err(err, errlen, "part name '%s' appears twice", p->name);
+                return EAW_ERR_ARG;
+            }
+    }
+    return EAW_OK;
+}
+
+/* Chunks compress in parallel, each thread with its own pipeline, and are written in order:
+ * OpenEXRCore writes INCREASING_Y chunks only in sequence (DESIGN). */
+static exr_result_t encode_part(exr_context_t ctx, int pi, const eaw_part *p, int nthreads)
+{
+    const exr_attr_chlist_t *cl = NULL;
+    exr_result_t rv = exr_get_channels(ctx, pi, &cl);
+    if (rv != EXR_ERR_SUCCESS) return rv;
+    int32_t lpc = 1;
+    if ((rv = exr_get_scanlines_per_chunk(ctx, pi, &lpc)) != EXR_ERR_SUCCESS) return rv;
+    int *map = malloc(sizeof(int) * (size_t)cl->num_channels);
+    if (!map) return EXR_ERR_OUT_OF_MEMORY;
+    for (int c = 0; c < cl->num_channels; c++) {
+        map[c] = eaw_exr_find(p, cl->entries[c].name.str);
+        if (map[c] < 0) {
+            free(map);
+            return EXR_ERR_INVALID_ARGUMENT;
+        }
+    }
+    long nchunks = (long)(((int64_t)p->height + lpc - 1) / lpc);
+    const size_t W = (size_t)p->width;
+    exr_result_t first = EXR_ERR_SUCCESS;
+    int failed = 0;
+
+#pragma omp parallel num_threads(nthreads)
+    {
+        exr_encode_pipeline_t enc = EXR_ENCODE_PIPELINE_INITIALIZER;
+        int inited = 0;
+#pragma omp for ordered schedule(static, 1)
+        for (long k = 0; k < nchunks; k++) {
+            exr_result_t lrv = EXR_ERR_SUCCESS;
+            exr_chunk_info_t ci = {0};
+            int stop;
+#pragma omp atomic read
+            stop = failed;
+            if (!stop) {
+                lrv =
+                    exr_write_scanline_chunk_info(ctx, pi, p->data_window[1] + (int)(k * lpc), &ci);
+                if (lrv == EXR_ERR_SUCCESS) {
+                    if (!inited) {
+                        lrv = exr_encoding_initialize(ctx, pi, &ci, &enc);
+                        inited = lrv == EXR_ERR_SUCCESS;
+                    } else {
+                        lrv = exr_encoding_update(ctx, pi, &ci, &enc);
+                    }
+                }
+                if (lrv == EXR_ERR_SUCCESS) {
+                    size_t y0 = (size_t)k * (size_t)lpc;
+                    for (int c = 0; c < enc.channel_count; c++) {
+                        exr_coding_channel_info_t *cc = &enc.channels[c];
+                        const eaw_channel *ch = &p->channels[map[c]];
+                        const void *plane = ch->type == EAW_PIXEL_UINT ? (const void *)ch->udata
+                                                                       : (const void *)ch->data;
+                        cc->encode_from_ptr = (const uint8_t *)plane + 4 * y0 * W;
+                        cc->user_bytes_per_element = 4;
+                        cc->user_data_type =
+                            ch->type == EAW_PIXEL_UINT ? EXR_PIXEL_UINT : EXR_PIXEL_FLOAT;
+                        cc->user_pixel_stride = 4;
+                        cc->user_line_stride = (int32_t)(4 * W);
+                    }
+                    lrv = exr_encoding_choose_default_routines(ctx, pi, &enc);
+                }
+                if (lrv == EXR_ERR_SUCCESS) {
+                    /* Compress only; the ordered section below writes. */
+                    enc.yield_until_ready_fn = NULL;
+                    enc.write_fn = NULL;
+                    lrv = exr_encoding_run(ctx, pi, &enc);
+                }
+            }
+#pragma omp ordered
+            {
+#pragma omp atomic read
+                stop = failed;
+                if (!stop && lrv == EXR_ERR_SUCCESS)
+                    lrv = exr_write_scanline_chunk(ctx, pi, ci.start_y, enc.compressed_buffer,
+                                                   enc.compressed_bytes);
+                if (!stop && lrv != EXR_ERR_SUCCESS) {
+                    first = lrv;
+#pragma omp atomic write
+                    failed = 1;
+                }
+            }
+        }
+        if (inited) exr_encoding_destroy(ctx, &enc);
+    }
+    free(map);
+    return first;
+}
+
+static unsigned long tmp_counter;
+
+eaw_result eaw_exr_write(const char *path, const eaw_part *parts, int nparts, const eaw_exr *src,
+                         const eaw_write_options *opts, const eaw_attr *attrs, int nattrs,
+                         char *err, size_t errlen)
+{
+    if (err && errlen) err[0] = '\0';
+    eaw_write_options o;
+    eaw_write_options_default(&o);
+    if (opts) o = *opts;
+    if (!path || !*path) {
+        set_err(err, errlen, "no output file name given");
+        return EAW_ERR_ARG;
+    }
+    if (o.compression < 0 || o.compression >= EXR_COMPRESSION_LAST_TYPE) {
+        set_err(err, errlen, "unknown compression %d", o.compression);
+        return EAW_ERR_ARG;
+    }
+    if (nattrs < 0 || (nattrs > 0 && !attrs)) {
+        set_err(err, errlen, "invalid extra attributes");
+        return EAW_ERR_ARG;
+    }
+    if (o.compression == EXR_COMPRESSION_DWAA || o.compression == EXR_COMPRESSION_DWAB) {
+        set_err(err, errlen, "%s compression cannot be written by OpenEXRCore 3.1; use zip or piz",
+                o.compression == EXR_COMPRESSION_DWAA ? "DWAA" : "DWAB");
+        return EAW_ERR_UNSUPPORTED;
+    }
+    eaw_result res = check_parts(parts, nparts, err, errlen);
+    if (res != EAW_OK) return res;
+    if (src && same_file(path, src)) {
+        set_err(err, errlen, "output would overwrite the input");
+        return EAW_ERR_ARG;
+    }
+    struct stat sb;
+    if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode)) {
+        set_err(err, errlen, "cannot write: %s", strerror(EISDIR));
+        return EAW_ERR_IO;
+    }
+
+    /* The temporary sits next to the target (rename is atomic only within a file system) and
+     * carries a recognisable name so that leftovers of a killed run can be cleaned. */
+    const char *slash = strrchr(path, '/');
+    size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
+    const char *base = slash ? slash + 1 : path;
+    size_t tlen = strlen(path) + 64;
+    char *tmp = malloc(tlen);
+    if (!tmp) {
+        set_err(err, errlen, "out of memory");
+        return EAW_ERR_NOMEM;
+    }
+    unsigned long n = __atomic_fetch_add(&tmp_counter, 1, __ATOMIC_RELAXED);
+    snprintf(tmp, tlen, "%.*s.%s.eawtmp-%ld-%lu", (int)dirlen, path, base, (long)getpid(), n);
+
+    stream st = {.fd = -1};
+    st.fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (st.fd < 0) {
+        set_err(err, errlen, "cannot create the output file: %s", strerror(errno));
+        free(tmp);
+        return EAW_ERR_IO;
+    }
+
+    exr_context_t ctx = NULL;
+    exr_context_initializer_t init = initializer(&st);
+    init.read_fn = NULL;
+    init.size_fn = NULL;
+    exr_result_t rv = exr_start_write(&ctx, tmp, EXR_WRITE_FILE_DIRECTLY, &init);
+    int longnames = 0;
+    for (int i = 0; i < nparts; i++)
+        for (int c = 0; c < parts[i].nchannels; c++)
+            if (strlen(parts[i].channels[c].name) > 31) longnames = 1;
+    for (int a = 0; a < nattrs; a++)
+        if (attrs[a].name && strlen(attrs[a].name) > 31) longnames = 1;
+    if (src) {
+        const reader *sr = src->ctx;
+        for (int i = 0; sr && sr->ctx && i < src->nparts; i++) {
+            int32_t na = 0;
+            exr_get_attribute_count(sr->ctx, i, &na);
+            for (int32_t k = 0; k < na; k++) {
+                const exr_attribute_t *at = NULL;
+                if (exr_get_attribute_by_index(sr->ctx, i, EXR_ATTR_LIST_FILE_ORDER, k, &at) ==
+                        EXR_ERR_SUCCESS &&
+                    at && (strlen(at->name) > 31 || strlen(at->type_name) > 31))
+                    longnames = 1;
+            }
+        }
+    }
+    if (rv == EXR_ERR_SUCCESS && longnames) rv = exr_set_longname_support(ctx, 1);
+
+    for (int i = 0; rv == EXR_ERR_SUCCESS && i < nparts; i++) {
+        const eaw_part *p = &parts[i];
+        char pname[32];
+        const char *name = p->name;
+        if (!name && nparts > 1) {
+            snprintf(pname, sizeof pname, "part%d", i);
+            name = pname;
+        }
+        int pi = -1;
+        rv = exr_add_part(ctx, name, EXR_STORAGE_SCANLINE, &pi);
+        if (rv != EXR_ERR_SUCCESS) break;
+        exr_attr_box2i_t dw = {{{{p->data_window[0], p->data_window[1]}}},
+                               {{{p->data_window[2], p->data_window[3]}}}};
+        exr_attr_box2i_t disp = {{{{p->display_window[0], p->display_window[1]}}},
+                                 {{{p->display_window[2], p->display_window[3]}}}};
+        float par = 1.f, sww = 1.f;
+        exr_attr_v2f_t swc = {{{0.f, 0.f}}};
+        const reader *sr = src ? src->ctx : NULL;
+        int spi = src && i < src->nparts ? i : 0;
+        if (sr && sr->ctx) {
+            float v;
+            exr_attr_v2f_t c2;
+            if (exr_get_pixel_aspect_ratio(sr->ctx, spi, &v) == EXR_ERR_SUCCESS) par = v;
+            if (exr_get_screen_window_width(sr->ctx, spi, &v) == EXR_ERR_SUCCESS) sww = v;
+            if (exr_get_screen_window_center(sr->ctx, spi, &c2) == EXR_ERR_SUCCESS) swc = c2;
+        }
+        rv = exr_initialize_required_attr(ctx, pi, &disp, &dw, par, &swc, sww,
+                                          EXR_LINEORDER_INCREASING_Y,
+                                          (exr_compression_t)o.compression);
+        for (int c = 0; rv == EXR_ERR_SUCCESS && c < p->nchannels; c++) {
+            const eaw_channel *ch = &p->channels[c];
+            exr_pixel_type_t t = (exr_pixel_type_t)ch->type;
+            if (o.half && t == EXR_PIXEL_FLOAT) t = EXR_PIXEL_HALF;
+            rv = exr_add_channel(
+                ctx, pi, ch->name, t,
+                ch->p_linear ? EXR_PERCEPTUALLY_LINEAR : EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1);
+        }
+        for (int a = 0; rv == EXR_ERR_SUCCESS && i == 0 && a < nattrs; a++) {
+            const eaw_attr *at = &attrs[a];
+            if (!at->name || !*at->name) {
+                rv = EXR_ERR_INVALID_ARGUMENT;
+            } else if (at->kind == 0) {
+                exr_attr_m44f_t m;
+                memcpy(m.m, at->m, sizeof m.m);
+                rv = exr_attr_set_m44f(ctx, pi, at->name, &m);
+            } else if (at->kind == 1) {
+                rv = exr_attr_set_string(ctx, pi, at->name, at->s ? at->s : "");
+            } else if (at->kind == 2) {
+                rv = exr_attr_set_float(ctx, pi, at->name, at->f);
+            } else {
+                rv = EXR_ERR_INVALID_ARGUMENT;
+            }
+        }
+        if (rv == EXR_ERR_SUCCESS && sr && sr->ctx)
+            rv = copy_attrs(ctx, pi, sr->ctx, spi, o.compression);
+    }
+    if (rv == EXR_ERR_SUCCESS) rv = exr_write_header(ctx);
+    int nthreads = o.threads > 0 ? o.threads : omp_get_max_threads();
+    for (int i = 0; rv == EXR_ERR_SUCCESS && i < nparts; i++)
+        rv = encode_part(ctx, i, &parts[i], nthreads);
+    /* exr_finish writes the chunk offset tables; its failure is a write failure too. */
+    if (ctx) {
+        exr_result_t frv = exr_finish(&ctx);
+        if (rv == EXR_ERR_SUCCESS) rv = frv;
+    }
+    if (rv == EXR_ERR_SUCCESS && st.io_errno) rv = EXR_ERR_WRITE_IO;
+    int cerr = close(st.fd);
+    if (rv == EXR_ERR_SUCCESS && cerr != 0) {
+        st.io_errno = errno;
+        rv = EXR_ERR_WRITE_IO;
+    }
+    if (rv == EXR_ERR_SUCCESS && rename(tmp, path) != 0) {
+        set_err(err, errlen, "cannot rename the temporary file into place: %s", strerror(errno));
+        unlink(tmp);
+        free(tmp);
+        return EAW_ERR_IO;
+    }
+    if (rv != EXR_ERR_SUCCESS) {
+        unlink(tmp);
+        if (st.io_errno) {
+            set_err(err, errlen, "cannot write: %s", strerror(st.io_errno));
+            res = EAW_ERR_IO;
+        } else if (rv == EXR_ERR_OUT_OF_MEMORY) {
+            set_err(err, errlen, "out of memory writing");
+            res = EAW_ERR_NOMEM;
+        } else {
+            set_err(err, errlen, "cannot write: %s", lib_msg(&st, rv));
+            res = rv == EXR_ERR_INVALID_ARGUMENT || rv == EXR_ERR_ARGUMENT_OUT_OF_RANGE
+                      ? EAW_ERR_ARG
+                      : EAW_ERR_IO;
+        }
+    }
+    free(tmp);
+    return res;
+}
+
+eaw_result eaw_exr_get_attr(const eaw_exr *f, int part, const char *name, eaw_attr *out)
+{
+    if (!f || !f->ctx || !name || !out || part < 0 || part >= f->nparts) return EAW_ERR_ARG;
+    const reader *r = f->ctx;
+    const exr_attribute_t *a = NULL;
+    memset(out, 0, sizeof *out);
+    out->name = name;
+    if (exr_get_attribute_by_name(r->ctx, part, name, &a) != EXR_ERR_SUCCESS || !a)
+        return EAW_ERR_CHANNELS;
+    switch (a->type) {
+    case EXR_ATTR_M44F:
+        out->kind = 0;
+        memcpy(out->m, a->m44f->m, sizeof out->m);
+        return EAW_OK;
+    case EXR_ATTR_STRING:
+        out->kind = 1;
+        out->s = a->string->str ? a->string->str : "";
+        return EAW_OK;
+    case EXR_ATTR_FLOAT:
+        out->kind = 2;
+        out->f = a->f;
+        return EAW_OK;
+    default:
+        return EAW_ERR_UNSUPPORTED;
+    }
+}
