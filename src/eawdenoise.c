@@ -238,7 +238,15 @@ static void print_verbose(const eaw_denoise_opts *o, const eaw_denoise_stats *st
             st->t_read, st->t_filter, st->t_write, st->t_total);
 }
 
-int main(int argc, char **argv)
+/* The parsed command line. */
+typedef struct cli {
+    eaw_denoise_opts o;
+    int verbose, quiet, json, list;
+} cli;
+
+/* Parses argv into *out (a function of its own so that tests/fuzz can drive it without main);
+ * returns -1 to go on, else the exit status main returns. */
+static int parse_args(int argc, char **argv, cli *out)
 {
     eaw_denoise_opts o;
     eaw_denoise_opts_default(&o);
@@ -246,6 +254,7 @@ int main(int argc, char **argv)
     const char *output = NULL;
 
     opterr = 0;
+    optind = 0; /* glibc: 0 re-initialises getopt, so repeated calls parse afresh */
     int c;
     while ((c = getopt_long(argc, argv, ":l:j:o:vqhV", long_opts, NULL)) != -1) {
         const char *optname = argv[optind - 1];
@@ -353,6 +362,22 @@ int main(int argc, char **argv)
     if (list && output) return usage_error("--list writes nothing; drop -o %s%s", output, "");
     o.output = list ? NULL : output;
     if (list) o.list_out = stdout;
+    out->o = o;
+    out->verbose = verbose;
+    out->quiet = quiet;
+    out->json = json;
+    out->list = list;
+    return -1;
+}
+
+#ifndef EAW_CLI_NO_MAIN
+int main(int argc, char **argv)
+{
+    cli a;
+    int rc = parse_args(argc, argv, &a);
+    if (rc >= 0) return rc;
+    eaw_denoise_opts o = a.o;
+    int verbose = a.verbose, quiet = a.quiet, json = a.json, list = a.list;
 
     eaw_denoise_stats st;
     char err[2048];
@@ -370,3 +395,4 @@ int main(int argc, char **argv)
                 st.height, o.params.levels, st.t_total);
     return EXIT_OK;
 }
+#endif
