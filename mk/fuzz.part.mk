@@ -1,0 +1,65 @@
+# fuzz.part.mk: libFuzzer targets (clang-14, ASan+UBSan) over EXR reading and the command line.
+#
+#   make fuzz                        build $(FUZZ_BUILD)/fuzz_* (default build-fuzz/)
+#   make fuzz-run FUZZ_SECONDS=60    run each target in turn for FUZZ_SECONDS, seeded from
+#                                    tests/fuzz/corpus/<target>/; new inputs go to
+#                                    $(FUZZ_BUILD)/corpus/<target>/, crashes to
+#                                    $(FUZZ_BUILD)/artifacts/
+# Regressions (crashes found here) go into tests/bad-input/ or tests/fuzz/corpus/, which
+# tests/fuzz/test_corpus.sh replays in `make test`.
+
+FUZZ_BUILD ?= build-fuzz
+FUZZ_CC ?= clang-14
+FUZZ_CXX ?= clang++-14
+FUZZ_SECONDS ?= 60
+FUZZ_JOBS_NICE ?= nice -n 10
+FUZZ_TARGETS = $(patsubst tests/fuzz/%.c,%,$(filter-out tests/fuzz/replay.c,$(wildcard tests/fuzz/fuzz_*.c)))
+FUZZ_SAN = -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+FUZZ_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Wall -Wextra -O1 -g \
+              -fopenmp -fPIC $(FUZZ_SAN) -fsanitize=fuzzer-no-link -Isrc \
+              $(shell pkg-config --cflags OpenEXR 2>/dev/null)
+FUZZ_CXXFLAGS = -std=c++17 -Wall -Wextra -O1 -g -fopenmp -fPIC $(FUZZ_SAN) -fsanitize=fuzzer-no-link \
+                -Isrc $(shell pkg-config --cflags OpenEXR OpenImageIO OpenColorIO 2>/dev/null)
+FUZZ_LIBS = $(shell pkg-config --libs OpenEXR 2>/dev/null) -lm -fopenmp $(LDLIBS_CXX)
+FUZZ_OBJ = $(LIB_C:src/%.c=$(FUZZ_BUILD)/obj/%.o) $(LIB_CXX:src/%.cpp=$(FUZZ_BUILD)/obj/%.o)
+FUZZ_ISAFLAGS_avx2 = -mavx2 -mfma
+FUZZ_ISAFLAGS_avx512 = -mavx512f -mavx512dq -mavx512vl -mavx2 -mfma
+
+.PHONY: fuzz fuzz-run
+
+fuzz: $(FUZZ_TARGETS:%=$(FUZZ_BUILD)/%)
+
+$(FUZZ_BUILD)/obj:
+	mkdir -p $@
+
+$(FUZZ_BUILD)/obj/%.o: src/%.c $(wildcard src/*.h) | $(FUZZ_BUILD)/obj
+	$(FUZZ_CC) $(FUZZ_CFLAGS) \
+	    $(if $(findstring _avx512,$*),$(FUZZ_ISAFLAGS_avx512),$(if $(findstring _avx2,$*),$(FUZZ_ISAFLAGS_avx2))) \
+	    -c $< -o $@
+
+$(FUZZ_BUILD)/obj/%.o: src/%.cpp $(wildcard src/*.h) | $(FUZZ_BUILD)/obj
+	$(FUZZ_CXX) $(FUZZ_CXXFLAGS) -c $< -o $@
+
+$(FUZZ_BUILD)/libeaw-fuzz.a: $(FUZZ_OBJ)
+	rm -f $@
+	ar rcs $@ $^
+
+# An archive, so that a target pulls in only the objects it uses; linked as C++ (exrio_imf.cpp).
+$(FUZZ_BUILD)/obj/fuzz_%.o: tests/fuzz/fuzz_%.c $(wildcard src/*.h) src/eawdenoise.c | $(FUZZ_BUILD)/obj
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -Wno-unused-function -c $< -o $@
+
+$(FUZZ_BUILD)/fuzz_%: $(FUZZ_BUILD)/obj/fuzz_%.o $(FUZZ_BUILD)/libeaw-fuzz.a
+	$(FUZZ_CXX) $(FUZZ_SAN) -fsanitize=fuzzer -o $@ $^ $(FUZZ_LIBS)
+
+# One target at a time (the machine is shared); OMP_NUM_THREADS=1 keeps each to one core.
+fuzz-run: fuzz
+	@set -e; for t in $(FUZZ_TARGETS); do \
+	    mkdir -p $(FUZZ_BUILD)/corpus/$$t $(FUZZ_BUILD)/artifacts; \
+	    echo "fuzz-run: $$t for $(FUZZ_SECONDS) s"; \
+	    OMP_NUM_THREADS=1 $(FUZZ_JOBS_NICE) $(FUZZ_BUILD)/$$t -max_total_time=$(FUZZ_SECONDS) \
+	        -timeout=10 -rss_limit_mb=2048 -max_len=65536 -close_fd_mask=3 -print_final_stats=1 \
+	        -artifact_prefix=$(FUZZ_BUILD)/artifacts/$$t- \
+	        $(FUZZ_BUILD)/corpus/$$t tests/fuzz/corpus/$$t 2>&1 | tee $(FUZZ_BUILD)/$$t.log | \
+	        grep -E '^#[0-9]+ +(INITED|DONE)|^stat::|ERROR|SUMMARY|Test unit written'; \
+	    ! grep -q 'Test unit written' $(FUZZ_BUILD)/$$t.log; \
+	done
