@@ -1,0 +1,1096 @@
+/* eawdiff.c: the command line of the error tool: compare test images to a reference, report,
+ * gate on thresholds, draw where the error sits. */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <unistd.h>
+
+#include "aov.h"
+#include "eaw.h"
+#include "exrio.h"
+#include "json.h"
+#include "metrics.h"
+#include "preview.h"
+
+#define PROG "eawdiff"
+#define MAX_FAIL 32
+#define MAXC EAW_METRICS_MAX_CHANNELS
+
+enum { EXIT_WITHIN = 0, EXIT_ABOVE = 1, EXIT_TROUBLE = 2 };
+
+static void usage(FILE *out)
+{
+    fputs("Usage: " PROG " [options] REFERENCE.exr TEST.exr...\n"
+          "Compare one or more test images with a reference: error metrics, an exit status for\n"
+          "scripts and CI, and pictures of where the error is.\n"
+          "\n"
+          "Channels (default: the colour the AOV detection finds, e.g. Combined RGB):\n"
+          "      --layer NAME         view layer to use when there are several\n"
+          "      --channels SPEC      a pass (DiffDir, ViewLayer.Normal), or channel names\n"
+          "                           separated by commas; REF=TEST pairs compare a pass or\n"
+          "                           channel with a differently named counterpart\n"
+          "      --crop X,Y,W,H       only this region (pixel coordinates of the image)\n"
+          "\n"
+          "Metrics (all of them are always reported):\n"
+          "      --peak P             PSNR peak value (default 1): 10 log10(P^2 / MSE)\n"
+          "      --ppd N              FLIP pixels per degree (default 67.02)\n"
+          "      --no-ssim, --no-flip skip the costly spatial metrics\n"
+          "\n"
+          "Display transform (montage; SSIM and FLIP when any of these is given):\n"
+          "      --ocio CONFIG        OpenColorIO config (default $OCIO; none: built-in sRGB)\n"
+          "      --display NAME       OCIO display (default: the config's default)\n"
+          "      --view NAME          OCIO view, e.g. Filmic (default: the display's default)\n"
+          "\n"
+          "Output:\n"
+          "      --json, --csv        machine-readable report on stdout instead of the table\n"
+          "      --fail METRIC=VALUE  exit 1 when METRIC is worse than VALUE (repeatable):\n"
+          "                           above it for mse rmse mae max relmse mrse smape flip\n"
+          "                           nonfinite, below it for psnr ssim\n"
+          "      --diff-image FILE    false-colour PNG of the per-pixel error, with a scale\n"
+          "      --diff-max V         top of the error scale (default: the largest error)\n"
+          "      --montage FILE       PNG of reference | test | error, labelled\n"
+          "                           (with several tests: FILE gets .1, .2, ... before .png)\n"
+          "      --max-memory SIZE    refuse inputs needing more (e.g. 8G; default half of RAM)\n"
+          "  -h, --help               this help\n"
+          "  -V, --version            version\n"
+          "\n"
+          "Exit status: 0 within every threshold, 1 above one, 2 trouble (unreadable file,\n"
+          "sizes differ, channels missing, bad usage). See eawdiff(1).\n",
+          out);
+}
+
+/* ---- metric names, as --fail and the reports spell them */
+
+typedef enum metric_id {
+    M_MSE,
+    M_RMSE,
+    M_MAE,
+    M_MAX,
+    M_RELMSE,
+    M_MRSE,
+    M_SMAPE,
+    M_PSNR,
+    M_SSIM,
+    M_FLIP,
+    M_NONFINITE,
+    M_COUNT
+} metric_id;
+
+static const char *const METRIC_NAME[M_COUNT] = {
+    "mse", "rmse", "mae", "max", "relmse", "mrse", "smape", "psnr", "ssim", "flip", "nonfinite"};
+/* Higher is better for PSNR and SSIM: their thresholds are lower bounds. */
+static int higher_better(metric_id m)
+{
+    return m == M_PSNR || m == M_SSIM;
+}
+
+static double metric_value(const eaw_metrics *m, metric_id id)
+{
+    switch (id) {
+    case M_MSE:
+        return m->mse;
+    case M_RMSE:
+        return m->rmse;
+    case M_MAE:
+        return m->mae;
+    case M_MAX:
+        return m->max_abs;
+    case M_RELMSE:
+        return m->relmse;
+    case M_MRSE:
+        return m->mrse;
+    case M_SMAPE:
+        return m->smape;
+    case M_PSNR:
+        return m->psnr;
+    case M_SSIM:
+        return m->ssim;
+    case M_FLIP:
+        return m->flip;
+    case M_NONFINITE:
+        return (double)(m->pixels - m->used);
+    default:
+        return NAN;
+    }
+}
+
+typedef struct threshold {
+    metric_id id;
+    double value;
+} threshold;
+
+typedef struct options {
+    const char *layer, *channels, *ocio, *display, *view;
+    const char *diff_image, *montage;
+    int crop_given;
+    int crop[4];
+    int json, csv, ssim, flip, display_metrics;
+    double peak, ppd, diff_max;
+    size_t max_memory;
+    threshold fail[MAX_FAIL];
+    int nfail;
+} options;
+
+static int usage_error(const char *fmt, const char *a)
+{
+    fprintf(stderr, PROG ": ");
+    fprintf(stderr, fmt, a);
+    fprintf(stderr, "; see '" PROG " --help'\n");
+    return EXIT_TROUBLE;
+}
+
+static int parse_double(const char *opt, const char *s, double lo, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (errno || end == s || *end || !isfinite(v) || v < lo) {
+        fprintf(stderr, PROG ": %s: '%s' is not a number of at least %g; see '" PROG " --help'\n",
+                opt, s, lo);
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+static int parse_size(const char *s, size_t *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end), mul = 1;
+    if (end != s && *end) {
+        const char *u = "kmgt", *p = strchr(u, end[0] | 0x20);
+        mul = p ? pow(1024.0, (double)(p - u + 1)) : -1;
+        if (p && end[1] && strcmp(end + 1, "B") && strcmp(end + 1, "iB")) mul = -1;
+    }
+    if (errno || end == s || mul < 0 || !(v > 0) || v * mul > 1e18) {
+        fprintf(stderr,
+                PROG ": --max-memory: '%s' is not a size such as 512M or 8G; see '" PROG
+                     " --help'\n",
+                s);
+        return 0;
+    }
+    *out = (size_t)(v * mul);
+    return 1;
+}
+
+static int parse_crop(const char *s, int crop[4])
+{
+    char tail;
+    if (sscanf(s, "%d,%d,%d,%d%c", &crop[0], &crop[1], &crop[2], &crop[3], &tail) != 4 ||
+        crop[2] < 1 || crop[3] < 1) {
+        usage_error("--crop: '%s' is not X,Y,W,H with W and H at least 1", s);
+        return 0;
+    }
+    return 1;
+}
+
+static int parse_fail(const char *s, options *o)
+{
+    const char *eq = strchr(s, '=');
+    if (!eq) {
+        usage_error("--fail: '%s' is not METRIC=VALUE (e.g. rmse=0.01)", s);
+        return 0;
+    }
+    size_t n = (size_t)(eq - s);
+    int id = -1;
+    for (int i = 0; i < M_COUNT; i++)
+        if (strlen(METRIC_NAME[i]) == n && !strncasecmp(s, METRIC_NAME[i], n)) id = i;
+    if (id < 0) {
+        usage_error("--fail: unknown metric in '%s' (known: mse rmse mae max relmse mrse smape "
+                    "psnr ssim flip nonfinite)",
+                    s);
+        return 0;
+    }
+    if (o->nfail == MAX_FAIL) {
+        usage_error("--fail: more than 32 thresholds%s", "");
+        return 0;
+    }
+    double v;
+    if (!parse_double("--fail", eq + 1, -INFINITY, &v)) return 0;
+    o->fail[o->nfail].id = (metric_id)id;
+    o->fail[o->nfail].value = v;
+    o->nfail++;
+    return 1;
+}
+
+static size_t default_max_memory(void)
+{
+    long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGESIZE);
+    if (pages <= 0 || size <= 0) return 0;
+    return (size_t)pages * (size_t)size / 2;
+}
+
+/* ---- channel selection */
+
+typedef struct selection {
+    int part;
+    int nchan;
+    int chan[MAXC];
+    char desc[256]; /* for the report: "ViewLayer.Combined.{R,G,B}" or the list */
+} selection;
+
+static int find_in_file(const eaw_exr *f, const char *name, int *part, int *chan)
+{
+    for (int p = 0; p < f->nparts; p++) {
+        int c = eaw_exr_find(&f->parts[p], name);
+        if (c >= 0) return *part = p, *chan = c, 1;
+        /* multi-part files: "partname.channel" */
+        const char *pn = f->parts[p].name;
+        size_t l = pn ? strlen(pn) : 0;
+        if (l && !strncmp(name, pn, l) && name[l] == '.') {
+            c = eaw_exr_find(&f->parts[p], name + l + 1);
+            if (c >= 0) return *part = p, *chan = c, 1;
+        }
+    }
+    return 0;
+}
+
+/* A channel by exact name, LAYER.name, or as the unique channel ending in ".name". */
+static int find_channel(const eaw_exr *f, const char *layer, const char *name, int *part, int *chan)
+{
+    char buf[512];
+    if (find_in_file(f, name, part, chan)) return 1;
+    if (layer) {
+        snprintf(buf, sizeof buf, "%s.%s", layer, name);
+        if (find_in_file(f, buf, part, chan)) return 1;
+    }
+    int found = 0;
+    size_t l = strlen(name);
+    for (int p = 0; p < f->nparts; p++)
+        for (int c = 0; c < f->parts[p].nchannels; c++) {
+            const char *cn = f->parts[p].channels[c].name;
+            size_t cl = strlen(cn);
+            if (cl > l + 1 && cn[cl - l - 1] == '.' && !strcmp(cn + cl - l, name))
+                found++, *part = p, *chan = c;
+        }
+    return found == 1;
+}
+
+/* A pass: its R,G,B (or X,Y,Z, or single) channels, by prefix. */
+static int find_pass(const eaw_exr *f, const char *layer, const char *pass, selection *s)
+{
+    static const char *const sets[][3] = {{"R", "G", "B"}, {"X", "Y", "Z"}, {"U", "V", NULL}};
+    static const char *const singles[] = {"V", "Z", "Y", "A", "R", NULL};
+    char nm[512];
+    for (size_t k = 0; k < sizeof sets / sizeof sets[0]; k++) {
+        int p[3], c[3], n = 0, ok = 1;
+        for (int i = 0; i < 3 && sets[k][i]; i++, n++) {
+            snprintf(nm, sizeof nm, "%s.%s", pass, sets[k][i]);
+            if (!find_channel(f, layer, nm, &p[i], &c[i]) || p[i] != p[0]) ok = 0;
+        }
+        if (ok) {
+            s->part = p[0], s->nchan = n;
+            for (int i = 0; i < n; i++)
+                s->chan[i] = c[i];
+            return 1;
+        }
+    }
+    for (int i = 0; singles[i]; i++) {
+        snprintf(nm, sizeof nm, "%s.%s", pass, singles[i]);
+        if (find_channel(f, layer, nm, &s->part, &s->chan[0])) return s->nchan = 1, 1;
+    }
+    return 0;
+}
+
+static void list_channels(const eaw_exr *f, char *out, size_t len)
+{
+    size_t used = 0;
+    out[0] = 0;
+    for (int p = 0; p < f->nparts; p++)
+        for (int c = 0; c < f->parts[p].nchannels && used + 1 < len; c++) {
+            int w = snprintf(out + used, len - used, "%s%s", used ? ", " : "",
+                             f->parts[p].channels[c].name);
+            if (w < 0 || (size_t)w >= len - used) {
+                snprintf(out + (len > 5 ? len - 5 : 0), 5, "...");
+                return;
+            }
+            used += (size_t)w;
+        }
+}
+
+/* side 0: reference, 1: test (the part of a REF=TEST item that applies). */
+static eaw_result select_channels(const eaw_exr *f, const options *o, int side, selection *s,
+                                  char *err, size_t errlen)
+{
+    memset(s, 0, sizeof *s);
+    if (!o->channels) {
+        /* The colour the AOV detection finds, exactly as eawdenoise would read it. */
+        eaw_aov_overrides ov;
+        memset(&ov, 0, sizeof ov);
+        ov.layer = o->layer;
+        eaw_aov_map map;
+        eaw_result r = eaw_aov_detect(f, &ov, &map, err, errlen);
+        if (r != EAW_OK) return r;
+        const eaw_aov_ref *c = &map.aov[EAW_AOV_COLOR];
+        s->part = c->part;
+        s->nchan = c->nchan;
+        for (int i = 0; i < c->nchan; i++)
+            s->chan[i] = c->chan[i];
+        snprintf(s->desc, sizeof s->desc, "%s", c->pass);
+        return EAW_OK;
+    }
+    char spec[1024];
+    snprintf(spec, sizeof spec, "%s", o->channels);
+    char *save = NULL;
+    int n = 0;
+    size_t dl = 0;
+    for (char *item = strtok_r(spec, ",", &save); item; item = strtok_r(NULL, ",", &save)) {
+        char *eq = strchr(item, '=');
+        const char *name = item;
+        if (eq) {
+            *eq = 0;
+            if (side == 1) name = eq + 1;
+        }
+        selection one;
+        int p, c;
+        if (find_channel(f, o->layer, name, &p, &c)) {
+            one.part = p, one.nchan = 1, one.chan[0] = c;
+        } else if (!find_pass(f, o->layer, name, &one)) {
+            char found[600];
+            list_channels(f, found, sizeof found);
+            snprintf(err, errlen,
+                     "no channel or pass '%s'%s%s; the file has: %s; give --channels with one of "
+                     "these",
+                     name, o->layer ? " in layer " : "", o->layer ? o->layer : "", found);
+            return EAW_ERR_CHANNELS;
+        }
+        if (n && one.part != s->part) {
+            snprintf(err, errlen,
+                     "'%s' is in another part than the channels before it; compare channels of "
+                     "one part at a time",
+                     name);
+            return EAW_ERR_CHANNELS;
+        }
+        if (n + one.nchan > MAXC) {
+            snprintf(err, errlen, "more than %d channels in --channels; compare fewer at a time",
+                     MAXC);
+            return EAW_ERR_CHANNELS;
+        }
+        s->part = one.part;
+        for (int i = 0; i < one.nchan; i++) {
+            s->chan[n++] = one.chan[i];
+            int w = snprintf(s->desc + dl, sizeof s->desc - dl, "%s%s", dl ? "," : "",
+                             f->parts[one.part].channels[one.chan[i]].name);
+            if (w > 0 && (size_t)w < sizeof s->desc - dl) dl += (size_t)w;
+        }
+        s->nchan = n;
+    }
+    if (n == 0) {
+        snprintf(err, errlen, "--channels names nothing");
+        return EAW_ERR_CHANNELS;
+    }
+    return EAW_OK;
+}
+
+/* ---- one image: open, select, load */
+
+typedef struct image {
+    const char *path;
+    eaw_exr *f;
+    selection sel;
+    const eaw_part *part;
+    const float *plane[MAXC];
+} image;
+
+static int trouble(const char *file, const char *what, const char *todo)
+{
+    fprintf(stderr, PROG ": %s: %s%s%s\n", file, what, todo ? "; " : "", todo ? todo : "");
+    return EXIT_TROUBLE;
+}
+
+static int load_image(image *im, const options *o, int side)
+{
+    char err[1024] = "";
+    eaw_result r = eaw_exr_open(im->path, o->max_memory, &im->f, err, sizeof err);
+    if (r != EAW_OK) {
+        const char *todo = r == EAW_ERR_LIMIT ? "raise --max-memory if the file is genuine"
+                           : r == EAW_ERR_IO  ? "check the path and permissions"
+                                              : "is it an OpenEXR file?";
+        return trouble(im->path, err[0] ? err : eaw_result_string(r), todo);
+    }
+    r = select_channels(im->f, o, side, &im->sel, err, sizeof err);
+    if (r != EAW_OK) return trouble(im->path, err[0] ? err : eaw_result_string(r), NULL);
+    im->part = &im->f->parts[im->sel.part];
+    const char *names[MAXC];
+    for (int i = 0; i < im->sel.nchan; i++) {
+        const eaw_channel *c = &im->part->channels[im->sel.chan[i]];
+        if (c->type == EAW_PIXEL_UINT) {
+            char what[300];
+            snprintf(what, sizeof what, "channel '%s' holds integers (an ID pass), not colour",
+                     c->name);
+            return trouble(im->path, what, "choose float channels with --channels");
+        }
+        names[i] = c->name;
+    }
+    r = eaw_exr_load(im->f, im->sel.part, names, im->sel.nchan, err, sizeof err);
+    if (r != EAW_OK)
+        return trouble(im->path, err[0] ? err : eaw_result_string(r), "the file may be damaged");
+    for (int i = 0; i < im->sel.nchan; i++) {
+        im->plane[i] = im->part->channels[im->sel.chan[i]].data;
+        if (!im->plane[i]) return trouble(im->path, "channel did not decode", NULL);
+    }
+    return EXIT_WITHIN;
+}
+
+/* ---- pictures */
+
+/* "err.png" -> "err.3.png" for the third of several tests. */
+static void numbered_path(const char *path, int index, int count, char *out, size_t len)
+{
+    if (count <= 1) {
+        snprintf(out, len, "%s", path);
+        return;
+    }
+    const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
+    if (!dot || (slash && dot < slash)) dot = path + strlen(path);
+    snprintf(out, len, "%.*s.%d%s", (int)(dot - path), path, index + 1, dot);
+}
+
+static int display_planes(const eaw_display *d, const image *im, const eaw_rect *rg, float *out[3],
+                          char *err, size_t errlen)
+{
+    int w = im->part->width;
+    size_t n = (size_t)rg->w * (size_t)rg->h;
+    for (int c = 0; c < 3; c++) {
+        int src = im->sel.nchan == 1 ? 0 : c;
+        for (int j = 0; j < rg->h; j++)
+            memcpy(out[c] + (size_t)j * (size_t)rg->w,
+                   im->plane[src] + (size_t)(rg->y + j) * (size_t)w + (size_t)rg->x,
+                   sizeof(float) * (size_t)rg->w);
+    }
+    return eaw_display_apply(d, (const float *const *)out, out, n, err, errlen) == EAW_OK;
+}
+
+/* ---- reports */
+
+typedef struct row {
+    const char *path;
+    eaw_metrics m;
+    int nchan;
+    char chan[MAXC][96]; /* the test's channel names (the file is closed after measuring) */
+    int above[MAX_FAIL];
+    int nabove;
+} row;
+
+static void fmt_num(char *buf, size_t len, double v)
+{
+    if (isnan(v))
+        snprintf(buf, len, "n/a");
+    else if (isinf(v))
+        snprintf(buf, len, v > 0 ? "inf" : "-inf");
+    else
+        snprintf(buf, len, "%.6g", v);
+}
+
+static void aggregate(const row *rows, int n, metric_id id, double *mean, double *max)
+{
+    double s = 0, mx = -INFINITY;
+    int cnt = 0;
+    for (int i = 0; i < n; i++) {
+        double v = metric_value(&rows[i].m, id);
+        if (isnan(v)) continue;
+        s += v, cnt++;
+        if (v > mx) mx = v;
+    }
+    *mean = cnt ? s / cnt : NAN;
+    *max = cnt ? mx : NAN;
+}
+
+static const char *chan_name(const image *im, int c)
+{
+    return im->part->channels[im->sel.chan[c]].name;
+}
+
+static const char *row_chan(const row *r, int c)
+{
+    return c >= 0 && c < r->nchan ? r->chan[c] : "?";
+}
+
+static void print_table(FILE *out, const image *ref, const row *rows, int n, const eaw_rect *rg,
+                        const int origin[2], const options *o, const char *disp_desc)
+{
+    fprintf(out, "reference  %s\nchannels   %s\nregion     %d,%d %dx%d\n", ref->path, ref->sel.desc,
+            rg->x + origin[0], rg->y + origin[1], rg->w, rg->h);
+    fprintf(out, "PSNR peak  %g\n", o->peak);
+    fprintf(out, "SSIM on    %s\n",
+            !o->ssim             ? "(off)"
+            : o->display_metrics ? disp_desc
+                                 : "linear values clamped to [0,1]");
+    fprintf(out, "FLIP on    %s, %.4g ppd\n\n",
+            !o->flip             ? "(off)"
+            : o->display_metrics ? disp_desc
+                                 : "built-in linear to sRGB",
+            o->ppd);
+    fprintf(out, "%-24s %11s %11s %11s %11s %-16s %11s %11s %11s %9s %9s %9s %s\n", "test", "MSE",
+            "RMSE", "MAE", "max_err", "at (x,y,chan)", "relMSE", "MRSE", "SMAPE", "PSNR", "SSIM",
+            "FLIP", "non-finite");
+    const metric_id cols[] = {M_MSE, M_RMSE, M_MAE, M_MAX};
+    const metric_id cols2[] = {M_RELMSE, M_MRSE, M_SMAPE, M_PSNR, M_SSIM, M_FLIP};
+    char b[64];
+    for (int i = 0; i < n; i++) {
+        const eaw_metrics *m = &rows[i].m;
+        const char *base = strrchr(rows[i].path, '/');
+        base = base ? base + 1 : rows[i].path;
+        fprintf(out, "%-24s", base);
+        for (size_t k = 0; k < 4; k++) {
+            fmt_num(b, sizeof b, metric_value(m, cols[k]));
+            fprintf(out, " %11s", b);
+        }
+        char at[64] = "-";
+        if (m->max_x >= 0) {
+            const char *cn = row_chan(&rows[i], m->max_c), *dot = strrchr(cn, '.');
+            snprintf(at, sizeof at, "(%d,%d,%s)", m->max_x + origin[0], m->max_y + origin[1],
+                     dot ? dot + 1 : cn);
+        }
+        fprintf(out, " %-16s", at);
+        for (size_t k = 0; k < 6; k++) {
+            fmt_num(b, sizeof b, metric_value(m, cols2[k]));
+            fprintf(out, k < 3 ? " %11s" : " %9s", b);
+        }
+        fprintf(out, " %lld ref, %lld test%s\n", m->nonfinite_ref, m->nonfinite_test,
+                rows[i].nabove ? "  ABOVE" : "");
+    }
+    if (n > 1) {
+        for (int a = 0; a < 2; a++) {
+            fprintf(out, "%-24s", a ? "(max)" : "(mean)");
+            for (size_t k = 0; k < 4; k++) {
+                double mean, max;
+                aggregate(rows, n, cols[k], &mean, &max);
+                fmt_num(b, sizeof b, a ? max : mean);
+                fprintf(out, " %11s", b);
+            }
+            fprintf(out, " %-16s", "");
+            for (size_t k = 0; k < 6; k++) {
+                double mean, max;
+                aggregate(rows, n, cols2[k], &mean, &max);
+                fmt_num(b, sizeof b, a ? max : mean);
+                fprintf(out, k < 3 ? " %11s" : " %9s", b);
+            }
+            double mean, max;
+            aggregate(rows, n, M_NONFINITE, &mean, &max);
+            fmt_num(b, sizeof b, a ? max : mean);
+            fprintf(out, " %s excluded\n", b);
+        }
+    }
+}
+
+static void json_metrics(FILE *out, const eaw_metrics *m)
+{
+    for (int k = 0; k < M_COUNT; k++) {
+        if (k == M_MAX || k == M_NONFINITE) continue;
+        fprintf(out, "\"%s\": ", METRIC_NAME[k]);
+        eaw_json_num(out, metric_value(m, (metric_id)k));
+        fprintf(out, ", ");
+    }
+}
+
+static void print_json(FILE *out, const image *ref, const row *rows, int n, const eaw_rect *rg,
+                       const int origin[2], const options *o, const char *disp_desc, int status)
+{
+    fprintf(out, "{\"tool\": \"eawdiff\", \"version\": ");
+    eaw_json_str(out, eaw_version());
+    fprintf(out, ",\n \"reference\": ");
+    eaw_json_str(out, ref->path);
+    fprintf(out, ",\n \"channels\": [");
+    for (int c = 0; c < ref->sel.nchan; c++) {
+        fprintf(out, c ? ", " : "");
+        eaw_json_str(out, chan_name(ref, c));
+    }
+    fprintf(out, "],\n \"region\": {\"x\": %d, \"y\": %d, \"w\": %d, \"h\": %d},\n",
+            rg->x + origin[0], rg->y + origin[1], rg->w, rg->h);
+    fprintf(out, " \"peak\": ");
+    eaw_json_num(out, o->peak);
+    fprintf(out, ", \"ppd\": ");
+    eaw_json_num(out, o->ppd);
+    fprintf(out, ", \"display\": ");
+    eaw_json_str(out, o->display_metrics ? disp_desc : NULL);
+    fprintf(out, ",\n \"tests\": [\n");
+    for (int i = 0; i < n; i++) {
+        const eaw_metrics *m = &rows[i].m;
+        fprintf(out, "  {\"file\": ");
+        eaw_json_str(out, rows[i].path);
+        fprintf(out, ", \"channels\": [");
+        for (int c = 0; c < rows[i].nchan; c++) {
+            fprintf(out, c ? ", " : "");
+            eaw_json_str(out, row_chan(&rows[i], c));
+        }
+        fprintf(out, "],\n   ");
+        json_metrics(out, m);
+        fprintf(out, "\n   \"max\": {\"value\": ");
+        eaw_json_num(out, m->max_abs);
+        if (m->max_x >= 0) {
+            fprintf(out, ", \"x\": %d, \"y\": %d, \"channel\": ", m->max_x + origin[0],
+                    m->max_y + origin[1]);
+            eaw_json_str(out, row_chan(&rows[i], m->max_c));
+        }
+        fprintf(out,
+                "},\n   \"pixels\": %lld, \"used\": %lld, \"nonfinite\": {\"reference_pixels\": "
+                "%lld, \"test_pixels\": %lld, \"test_nan\": %lld, \"test_inf\": %lld, "
+                "\"reference_nan\": %lld, \"reference_inf\": %lld},\n",
+                m->pixels, m->used, m->nonfinite_ref, m->nonfinite_test, m->nan_test, m->inf_test,
+                m->nan_ref, m->inf_ref);
+        fprintf(out, "   \"above\": [");
+        for (int k = 0; k < rows[i].nabove; k++) {
+            fprintf(out, k ? ", " : "");
+            eaw_json_str(out, METRIC_NAME[o->fail[rows[i].above[k]].id]);
+        }
+        fprintf(out, "]}%s\n", i + 1 < n ? "," : "");
+    }
+    fprintf(out, " ],\n \"aggregate\": {");
+    for (int a = 0; a < 2; a++) {
+        fprintf(out, "%s\"%s\": {", a ? ", " : "", a ? "max" : "mean");
+        for (int k = 0; k < M_COUNT; k++) {
+            double mean, max;
+            aggregate(rows, n, (metric_id)k, &mean, &max);
+            fprintf(out, "%s\"%s\": ", k ? ", " : "", METRIC_NAME[k]);
+            eaw_json_num(out, a ? max : mean);
+        }
+        fprintf(out, "}");
+    }
+    fprintf(out, "},\n \"thresholds\": [");
+    for (int k = 0; k < o->nfail; k++) {
+        fprintf(out, "%s{\"metric\": \"%s\", \"value\": ", k ? ", " : "",
+                METRIC_NAME[o->fail[k].id]);
+        eaw_json_num(out, o->fail[k].value);
+        fprintf(out, ", \"fails_when\": \"%s\"}", higher_better(o->fail[k].id) ? "below" : "above");
+    }
+    fprintf(out, "],\n \"status\": \"%s\"}\n", status ? "above" : "within");
+}
+
+static void csv_num(FILE *out, double v)
+{
+    if (isnan(v))
+        fprintf(out, ",");
+    else if (isinf(v))
+        fprintf(out, ",%s", v > 0 ? "inf" : "-inf");
+    else
+        fprintf(out, ",%.9g", v);
+}
+
+static void print_csv(FILE *out, const row *rows, int n, const int origin[2])
+{
+    fprintf(out, "file");
+    for (int k = 0; k < M_COUNT; k++)
+        fprintf(out, ",%s", METRIC_NAME[k]);
+    fprintf(out, ",max_x,max_y,max_channel,nonfinite_ref,nonfinite_test,above\n");
+    for (int i = 0; i < n; i++) {
+        const char *p = rows[i].path;
+        int quote = strpbrk(p, ",\"\n") != NULL;
+        if (quote) {
+            fputc('"', out);
+            for (; *p; p++) {
+                if (*p == '"') fputc('"', out);
+                fputc(*p, out);
+            }
+            fputc('"', out);
+        } else {
+            fputs(p, out);
+        }
+        for (int k = 0; k < M_COUNT; k++)
+            csv_num(out, metric_value(&rows[i].m, (metric_id)k));
+        if (rows[i].m.max_x >= 0)
+            fprintf(out, ",%d,%d,%s", rows[i].m.max_x + origin[0], rows[i].m.max_y + origin[1],
+                    row_chan(&rows[i], rows[i].m.max_c));
+        else
+            fprintf(out, ",,,");
+        fprintf(out, ",%lld,%lld,%d\n", rows[i].m.nonfinite_ref, rows[i].m.nonfinite_test,
+                rows[i].nabove > 0);
+    }
+    if (n > 1)
+        for (int a = 0; a < 2; a++) {
+            fprintf(out, "%s", a ? "(max)" : "(mean)");
+            for (int k = 0; k < M_COUNT; k++) {
+                double mean, max;
+                aggregate(rows, n, (metric_id)k, &mean, &max);
+                csv_num(out, a ? max : mean);
+            }
+            fprintf(out, ",,,,,,\n");
+        }
+}
+
+/* ---- main */
+
+enum {
+    OPT_LAYER = 256,
+    OPT_CHANNELS,
+    OPT_CROP,
+    OPT_PEAK,
+    OPT_PPD,
+    OPT_NO_SSIM,
+    OPT_NO_FLIP,
+    OPT_OCIO,
+    OPT_DISPLAY,
+    OPT_VIEW,
+    OPT_JSON,
+    OPT_CSV,
+    OPT_FAIL,
+    OPT_DIFF_IMAGE,
+    OPT_DIFF_MAX,
+    OPT_MONTAGE,
+    OPT_MAX_MEMORY
+};
+
+static const struct option LONGOPTS[] = {{"layer", required_argument, 0, OPT_LAYER},
+                                         {"channels", required_argument, 0, OPT_CHANNELS},
+                                         {"crop", required_argument, 0, OPT_CROP},
+                                         {"peak", required_argument, 0, OPT_PEAK},
+                                         {"ppd", required_argument, 0, OPT_PPD},
+                                         {"no-ssim", no_argument, 0, OPT_NO_SSIM},
+                                         {"no-flip", no_argument, 0, OPT_NO_FLIP},
+                                         {"ocio", required_argument, 0, OPT_OCIO},
+                                         {"display", required_argument, 0, OPT_DISPLAY},
+                                         {"view", required_argument, 0, OPT_VIEW},
+                                         {"json", no_argument, 0, OPT_JSON},
+                                         {"csv", no_argument, 0, OPT_CSV},
+                                         {"fail", required_argument, 0, OPT_FAIL},
+                                         {"diff-image", required_argument, 0, OPT_DIFF_IMAGE},
+                                         {"diff-max", required_argument, 0, OPT_DIFF_MAX},
+                                         {"montage", required_argument, 0, OPT_MONTAGE},
+                                         {"max-memory", required_argument, 0, OPT_MAX_MEMORY},
+                                         {"help", no_argument, 0, 'h'},
+                                         {"version", no_argument, 0, 'V'},
+                                         {0, 0, 0, 0}};
+
+static int parse_args(int argc, char **argv, options *o, int *first)
+{
+    memset(o, 0, sizeof *o);
+    o->peak = 1.0;
+    o->ppd = EAW_FLIP_DEFAULT_PPD;
+    o->ssim = o->flip = 1;
+    o->max_memory = default_max_memory();
+    opterr = 0;
+    int c;
+    while ((c = getopt_long(argc, argv, ":hV", LONGOPTS, NULL)) != -1) {
+        switch (c) {
+        case OPT_LAYER:
+            o->layer = optarg;
+            break;
+        case OPT_CHANNELS:
+            o->channels = optarg;
+            break;
+        case OPT_CROP:
+            if (!parse_crop(optarg, o->crop)) return EXIT_TROUBLE;
+            o->crop_given = 1;
+            break;
+        case OPT_PEAK:
+            if (!parse_double("--peak", optarg, 0, &o->peak) || o->peak <= 0)
+                return o->peak <= 0 ? usage_error("--peak: '%s' must be above 0", optarg)
+                                    : EXIT_TROUBLE;
+            break;
+        case OPT_PPD:
+            if (!parse_double("--ppd", optarg, 1, &o->ppd)) return EXIT_TROUBLE;
+            break;
+        case OPT_NO_SSIM:
+            o->ssim = 0;
+            break;
+        case OPT_NO_FLIP:
+            o->flip = 0;
+            break;
+        case OPT_OCIO:
+            o->ocio = optarg, o->display_metrics = 1;
+            break;
+        case OPT_DISPLAY:
+            o->display = optarg, o->display_metrics = 1;
+            break;
+        case OPT_VIEW:
+            o->view = optarg, o->display_metrics = 1;
+            break;
+        case OPT_JSON:
+            o->json = 1;
+            break;
+        case OPT_CSV:
+            o->csv = 1;
+            break;
+        case OPT_FAIL:
+            if (!parse_fail(optarg, o)) return EXIT_TROUBLE;
+            break;
+        case OPT_DIFF_IMAGE:
+            o->diff_image = optarg;
+            break;
+        case OPT_DIFF_MAX:
+            if (!parse_double("--diff-max", optarg, 0, &o->diff_max) || o->diff_max <= 0)
+                return o->diff_max <= 0 ? usage_error("--diff-max: '%s' must be above 0", optarg)
+                                        : EXIT_TROUBLE;
+            break;
+        case OPT_MONTAGE:
+            o->montage = optarg;
+            break;
+        case OPT_MAX_MEMORY:
+            if (!parse_size(optarg, &o->max_memory)) return EXIT_TROUBLE;
+            break;
+        case 'h':
+            usage(stdout);
+            return -1;
+        case 'V':
+            printf(PROG " %s (libeaw %s)\n", EAW_VERSION_STRING, eaw_version());
+            return -1;
+        case ':':
+            return usage_error("option '%s' needs a value", argv[optind - 1]);
+        default:
+            return usage_error("unknown option '%s'", argv[optind - 1]);
+        }
+    }
+    if (o->json && o->csv) return usage_error("--json and --csv: choose one%s", "");
+    if (argc - optind < 2)
+        return usage_error(argc - optind == 0 ? "no reference or test image%s"
+                                              : "no test image after the reference%s",
+                           "");
+    *first = optind;
+    return EXIT_WITHIN;
+}
+
+/* Test images from the command line. Frame patterns (REF.####.exr) will expand here. */
+static int collect_tests(int argc, char **argv, int first, const char ***tests, int *ntests)
+{
+    *ntests = argc - first;
+    *tests = (const char **)&argv[first];
+    return EXIT_WITHIN;
+}
+
+static int check_geometry(const image *ref, const image *t)
+{
+    const eaw_part *a = ref->part, *b = t->part;
+    char what[700];
+    if (ref->sel.nchan != t->sel.nchan) {
+        snprintf(what, sizeof what, "%d channels selected here (%s), %d in the reference (%s)",
+                 t->sel.nchan, t->sel.desc, ref->sel.nchan, ref->sel.desc);
+        return trouble(t->path, what, "name the same number of channels with --channels");
+    }
+    if (a->width != b->width || a->height != b->height) {
+        snprintf(what, sizeof what, "size %dx%d differs from the reference's %dx%d", b->width,
+                 b->height, a->width, a->height);
+        return trouble(t->path, what, "compare images of the same resolution");
+    }
+    if (memcmp(a->data_window, b->data_window, sizeof a->data_window)) {
+        snprintf(what, sizeof what,
+                 "data window (%d,%d)-(%d,%d) differs from the reference's (%d,%d)-(%d,%d)",
+                 b->data_window[0], b->data_window[1], b->data_window[2], b->data_window[3],
+                 a->data_window[0], a->data_window[1], a->data_window[2], a->data_window[3]);
+        return trouble(t->path, what, "crop both to the same window (oiiotool --crop)");
+    }
+    return EXIT_WITHIN;
+}
+
+static int write_pictures(const options *o, const eaw_display *disp, const image *ref,
+                          const image *t, const eaw_rect *rg, int index, int count)
+{
+    char err[1024] = "", path[4096];
+    size_t n = (size_t)rg->w * (size_t)rg->h;
+    float *map = malloc(sizeof(float) * n);
+    if (!map) return trouble(t->path, "out of memory for the error map", NULL);
+    eaw_metrics_error_map(ref->plane, t->plane, ref->sel.nchan, ref->part->width, ref->part->height,
+                          rg, map);
+    double vmax = o->diff_max;
+    if (!(vmax > 0)) {
+        vmax = 0;
+        for (size_t k = 0; k < n; k++)
+            if (map[k] > vmax) vmax = map[k];
+        if (!(vmax > 0)) vmax = 1; /* no error at all: any scale shows black */
+    }
+    int rc = EXIT_WITHIN;
+    if (o->diff_image) {
+        numbered_path(o->diff_image, index, count, path, sizeof path);
+        if (eaw_write_error_map(path, map, rg->w, rg->h, vmax, "mean |test - reference|", err,
+                                sizeof err) != EAW_OK)
+            rc = trouble(path, err, "check the directory exists and is writable");
+    }
+    if (o->montage && rc == EXIT_WITHIN) {
+        float *buf = malloc(sizeof(float) * n * 6);
+        if (!buf) {
+            free(map);
+            return trouble(t->path, "out of memory for the montage", NULL);
+        }
+        float *rp[3] = {buf, buf + n, buf + 2 * n},
+              *tp[3] = {buf + 3 * n, buf + 4 * n, buf + 5 * n};
+        if (!display_planes(disp, ref, rg, rp, err, sizeof err) ||
+            !display_planes(disp, t, rg, tp, err, sizeof err)) {
+            rc = trouble(o->montage, err, NULL);
+        } else {
+            const char *rb = strrchr(ref->path, '/'), *tb = strrchr(t->path, '/');
+            char l0[300], l1[300], l2[100];
+            snprintf(l0, sizeof l0, "reference: %s", rb ? rb + 1 : ref->path);
+            snprintf(l1, sizeof l1, "test: %s", tb ? tb + 1 : t->path);
+            snprintf(l2, sizeof l2, "error: mean |test - reference| over channels");
+            const char *const labels[3] = {l0, l1, l2};
+            numbered_path(o->montage, index, count, path, sizeof path);
+            if (eaw_write_montage(path, (const float *const *)rp, (const float *const *)tp, map,
+                                  rg->w, rg->h, vmax, labels, err, sizeof err) != EAW_OK)
+                rc = trouble(path, err, "check the directory exists and is writable");
+        }
+        free(buf);
+    }
+    free(map);
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    options o;
+    int first = 0;
+    int rc = parse_args(argc, argv, &o, &first);
+    if (rc < 0) return EXIT_WITHIN; /* --help, --version */
+    if (rc) return rc;
+    const char **tests;
+    int ntests;
+    if ((rc = collect_tests(argc, argv, first + 1, &tests, &ntests))) return rc;
+
+    /* The display transform is set up first: a bad --view is trouble before any work. */
+    eaw_display *disp = NULL;
+    char err[1024] = "";
+    int need_disp = o.display_metrics || o.montage;
+    if (need_disp &&
+        eaw_display_open(o.ocio, o.display, o.view, &disp, err, sizeof err) != EAW_OK) {
+        const char *cfg = o.ocio ? o.ocio : getenv("OCIO");
+        return trouble(cfg && *cfg ? cfg : "display", err, NULL);
+    }
+    const char *disp_desc = disp ? eaw_display_describe(disp) : "built-in linear to sRGB";
+
+    image ref;
+    memset(&ref, 0, sizeof ref);
+    ref.path = argv[first];
+    image *timg = calloc((size_t)ntests, sizeof *timg);
+    row *rows = calloc((size_t)ntests, sizeof *rows);
+    float *dbuf = NULL;
+    if (!timg || !rows) {
+        rc = trouble(PROG, "out of memory", NULL);
+        goto out;
+    }
+    if ((rc = load_image(&ref, &o, 0))) goto out;
+    const eaw_part *rp = ref.part;
+    int origin[2] = {rp->data_window[0], rp->data_window[1]};
+    eaw_rect rg = {0, 0, rp->width, rp->height};
+    if (o.crop_given) {
+        rg = (eaw_rect){o.crop[0] - origin[0], o.crop[1] - origin[1], o.crop[2], o.crop[3]};
+        if (rg.x < 0 || rg.y < 0 || rg.x + rg.w > rp->width || rg.y + rg.h > rp->height) {
+            char what[300];
+            snprintf(what, sizeof what,
+                     "--crop %d,%d,%d,%d is not inside the data window (%d,%d)-(%d,%d)", o.crop[0],
+                     o.crop[1], o.crop[2], o.crop[3], rp->data_window[0], rp->data_window[1],
+                     rp->data_window[2], rp->data_window[3]);
+            rc = trouble(ref.path, what, "give a region inside it");
+            goto out;
+        }
+    }
+    if (o.display_metrics && ref.sel.nchan != 1 && ref.sel.nchan != 3) {
+        rc = trouble(ref.path, "a display transform needs 1 or 3 channels",
+                     "drop --display/--view/--ocio or select 3 channels");
+        goto out;
+    }
+    eaw_metrics_opts mo;
+    eaw_metrics_opts_default(&mo);
+    mo.peak = o.peak, mo.ssim = o.ssim, mo.flip = o.flip, mo.flip_ppd = o.ppd;
+    size_t n = (size_t)rg.w * (size_t)rg.h;
+    float *rd[3] = {0}, *td[3] = {0};
+    if (o.display_metrics) {
+        dbuf = malloc(sizeof(float) * n * 6);
+        if (!dbuf) {
+            rc = trouble(PROG, "out of memory for the display planes", NULL);
+            goto out;
+        }
+        for (int c = 0; c < 3; c++)
+            rd[c] = dbuf + (size_t)c * n, td[c] = dbuf + (size_t)(3 + c) * n;
+        if (!display_planes(disp, &ref, &rg, rd, err, sizeof err)) {
+            rc = trouble(ref.path, err, NULL);
+            goto out;
+        }
+    }
+    int status = EXIT_WITHIN;
+    for (int i = 0; i < ntests; i++) {
+        image *t = &timg[i];
+        t->path = tests[i];
+        rows[i].path = tests[i];
+        if ((rc = load_image(t, &o, 1)) || (rc = check_geometry(&ref, t))) goto out;
+        eaw_display_planes dp, *dpp = NULL;
+        if (o.display_metrics) {
+            if (!display_planes(disp, t, &rg, td, err, sizeof err)) {
+                rc = trouble(t->path, err, NULL);
+                goto out;
+            }
+            /* The display planes are region-sized: metrics sees them through a full region. */
+            for (int c = 0; c < 3; c++)
+                dp.ref[c] = rd[c], dp.test[c] = td[c];
+            dpp = &dp;
+        }
+        eaw_result r;
+        if (dpp) {
+            /* Crop the linear planes into region-sized copies so both inputs share a layout. */
+            int nc = ref.sel.nchan;
+            float *lin = malloc(sizeof(float) * n * 2 * (size_t)nc);
+            if (!lin) {
+                rc = trouble(t->path, "out of memory", NULL);
+                goto out;
+            }
+            const float *lr[MAXC], *lt[MAXC];
+            for (int c = 0; c < nc; c++) {
+                float *a = lin + (size_t)(2 * c) * n, *b = lin + (size_t)(2 * c + 1) * n;
+                for (int j = 0; j < rg.h; j++) {
+                    size_t off = (size_t)(rg.y + j) * (size_t)rp->width + (size_t)rg.x;
+                    memcpy(a + (size_t)j * (size_t)rg.w, ref.plane[c] + off,
+                           sizeof(float) * (size_t)rg.w);
+                    memcpy(b + (size_t)j * (size_t)rg.w, t->plane[c] + off,
+                           sizeof(float) * (size_t)rg.w);
+                }
+                lr[c] = a, lt[c] = b;
+            }
+            r = eaw_metrics_compute(lr, lt, nc, rg.w, rg.h, NULL, dpp, &mo, &rows[i].m);
+            rows[i].m.max_x += rows[i].m.max_x >= 0 ? rg.x : 0;
+            rows[i].m.max_y += rows[i].m.max_y >= 0 ? rg.y : 0;
+            free(lin);
+        } else {
+            r = eaw_metrics_compute(ref.plane, t->plane, ref.sel.nchan, rp->width, rp->height, &rg,
+                                    NULL, &mo, &rows[i].m);
+        }
+        if (r != EAW_OK) {
+            rc = trouble(t->path, eaw_result_string(r), NULL);
+            goto out;
+        }
+        for (int k = 0; k < o.nfail; k++) {
+            double v = metric_value(&rows[i].m, o.fail[k].id), th = o.fail[k].value;
+            /* NaN (nothing finite to measure) is never within a threshold. */
+            int bad = isnan(v) || (higher_better(o.fail[k].id) ? v < th : v > th);
+            if (bad) {
+                rows[i].above[rows[i].nabove++] = k;
+                status = EXIT_ABOVE;
+                char b[64];
+                fmt_num(b, sizeof b, v);
+                fprintf(stderr, PROG ": %s: %s = %s is %s the threshold %g\n", t->path,
+                        METRIC_NAME[o.fail[k].id], b,
+                        higher_better(o.fail[k].id) ? "below" : "above", th);
+            }
+        }
+        if ((o.diff_image || o.montage) && (rc = write_pictures(&o, disp, &ref, t, &rg, i, ntests)))
+            goto out;
+        /* A sequence must not hold every frame: keep the names, close the file. */
+        rows[i].nchan = t->sel.nchan;
+        for (int c = 0; c < t->sel.nchan; c++)
+            snprintf(rows[i].chan[c], sizeof rows[i].chan[c], "%s", chan_name(t, c));
+        eaw_exr_close(t->f);
+        t->f = NULL;
+    }
+    if (o.json)
+        print_json(stdout, &ref, rows, ntests, &rg, origin, &o, disp_desc, status);
+    else if (o.csv)
+        print_csv(stdout, rows, ntests, origin);
+    else
+        print_table(stdout, &ref, rows, ntests, &rg, origin, &o, disp_desc);
+    if (fflush(stdout) || ferror(stdout)) {
+        rc = trouble("stdout", "could not write the report", NULL);
+        goto out;
+    }
+    rc = status;
+out:
+    free(dbuf);
+    if (timg)
+        for (int i = 0; i < ntests; i++)
+            if (timg[i].f) eaw_exr_close(timg[i].f);
+    if (ref.f) eaw_exr_close(ref.f);
+    free(timg);
+    free(rows);
+    eaw_display_close(disp);
+    return rc;
+}

@@ -1,0 +1,336 @@
+// preview.cpp: OpenColorIO display transforms and OpenImageIO error pictures behind preview.h.
+#include "preview.h"
+
+#include <OpenColorIO/OpenColorIO.h>
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "metrics.h"
+
+namespace OCIO = OCIO_NAMESPACE;
+
+struct eaw_display {
+    OCIO::ConstCPUProcessorRcPtr cpu; // null: built-in sRGB
+    std::string desc;
+};
+
+static void set_err(char *err, size_t len, const std::string &s)
+{
+    if (err && len) std::snprintf(err, len, "%s", s.c_str());
+}
+
+extern "C" eaw_result eaw_display_open(const char *config, const char *display, const char *view,
+                                       eaw_display **out, char *err, size_t errlen)
+{
+    *out = nullptr;
+    const char *env = std::getenv("OCIO");
+    if (!config && env && *env) config = env;
+    if (!config) {
+        if ((display && std::strcmp(display, "sRGB")) || (view && std::strcmp(view, "Standard"))) {
+            set_err(err, errlen,
+                    std::string("display '") + (display ? display : "sRGB") + "', view '" +
+                        (view ? view : "Standard") +
+                        "' need an OpenColorIO config; give --ocio CONFIG or set $OCIO (without "
+                        "one only the built-in sRGB / Standard exists)");
+            return EAW_ERR_ARG;
+        }
+        *out = new eaw_display{nullptr, "built-in linear to sRGB"};
+        return EAW_OK;
+    }
+    try {
+        OCIO::ConstConfigRcPtr cfg = OCIO::Config::CreateFromFile(config);
+        const char *d = display ? display : cfg->getDefaultDisplay();
+        bool found = false;
+        std::string names;
+        for (int i = 0; i < cfg->getNumDisplays(); i++) {
+            names += std::string(i ? ", " : "") + cfg->getDisplay(i);
+            if (!std::strcmp(cfg->getDisplay(i), d)) found = true;
+        }
+        if (!found) {
+            set_err(err, errlen,
+                    std::string("no display '") + d + "' in this config; displays: " + names);
+            return EAW_ERR_ARG;
+        }
+        const char *v = view ? view : cfg->getDefaultView(d);
+        found = false;
+        names.clear();
+        for (int i = 0; i < cfg->getNumViews(d); i++) {
+            names += std::string(i ? ", " : "") + cfg->getView(d, i);
+            if (!std::strcmp(cfg->getView(d, i), v)) found = true;
+        }
+        if (!found) {
+            set_err(err, errlen,
+                    std::string("no view '") + v + "' for display '" + d + "'; views: " + names);
+            return EAW_ERR_ARG;
+        }
+        // Renders are scene-linear: the config's scene_linear role is the source space.
+        OCIO::ConstProcessorRcPtr proc =
+            cfg->getProcessor(OCIO::ROLE_SCENE_LINEAR, d, v, OCIO::TRANSFORM_DIR_FORWARD);
+        *out = new eaw_display{proc->getDefaultCPUProcessor(),
+                               std::string("OCIO ") + config + ", display " + d + ", view " + v};
+        return EAW_OK;
+    } catch (const std::exception &e) {
+        set_err(err, errlen, std::string("OpenColorIO: ") + e.what());
+        return EAW_ERR_FORMAT;
+    }
+}
+
+extern "C" const char *eaw_display_describe(const eaw_display *d)
+{
+    return d ? d->desc.c_str() : "built-in linear to sRGB";
+}
+
+extern "C" eaw_result eaw_display_apply(const eaw_display *d, const float *const in[3],
+                                        float *const out[3], size_t n, char *err, size_t errlen)
+{
+    if (!d || !d->cpu) {
+        for (int c = 0; c < 3; c++)
+            for (size_t k = 0; k < n; k++)
+                out[c][k] = std::isfinite(in[c][k]) ? eaw_srgb_encode(in[c][k]) : 0.0f;
+        return EAW_OK;
+    }
+    try {
+        const size_t chunk = 1 << 16;
+        std::vector<float> rgb(3 * std::min(n, chunk));
+        for (size_t k0 = 0; k0 < n; k0 += chunk) {
+            size_t m = std::min(chunk, n - k0);
+            for (size_t k = 0; k < m; k++)
+                for (int c = 0; c < 3; c++) {
+                    float v = in[c][k0 + k];
+                    rgb[3 * k + c] = std::isfinite(v) ? v : 0.0f;
+                }
+            OCIO::PackedImageDesc img(rgb.data(), (long)m, 1, 3);
+            d->cpu->apply(img);
+            for (size_t k = 0; k < m; k++)
+                for (int c = 0; c < 3; c++) {
+                    float v = rgb[3 * k + c];
+                    out[c][k0 + k] = std::isfinite(v) ? std::min(1.0f, std::max(0.0f, v)) : 0.0f;
+                }
+        }
+        return EAW_OK;
+    } catch (const std::exception &e) {
+        set_err(err, errlen, std::string("OpenColorIO: ") + e.what());
+        return EAW_ERR_FORMAT;
+    }
+}
+
+extern "C" void eaw_display_close(eaw_display *d)
+{
+    delete d;
+}
+
+// Matplotlib's "magma" at five stops (van der Walt and Smith, 2015), perceptually uniform and
+// readable in greyscale; linear interpolation between stops in 8-bit sRGB.
+static const double MAGMA[5][3] = {{0.001462, 0.000466, 0.013866},
+                                   {0.316654, 0.071690, 0.485380},
+                                   {0.716387, 0.214982, 0.474720},
+                                   {0.986700, 0.535582, 0.382210},
+                                   {0.987053, 0.991438, 0.749504}};
+
+extern "C" void eaw_error_colour(double t, unsigned char rgb[3])
+{
+    if (!std::isfinite(t)) {
+        rgb[0] = EAW_NONFINITE_R, rgb[1] = EAW_NONFINITE_G, rgb[2] = EAW_NONFINITE_B;
+        return;
+    }
+    t = std::min(1.0, std::max(0.0, t));
+    double s = t * 4;
+    int i = std::min(3, (int)s);
+    double f = s - i;
+    for (int c = 0; c < 3; c++) {
+        double v = MAGMA[i][c] + f * (MAGMA[i + 1][c] - MAGMA[i][c]);
+        rgb[c] = (unsigned char)std::lround(v * 255.0);
+    }
+}
+
+namespace
+{
+
+const int LABEL_H = 20;  // text strip above the montage panels
+const int LEGEND_H = 60; // legend: bar, numbers, a line of text
+const int FONT_PX = 13;
+
+struct Canvas {
+    int w, h;
+    std::vector<unsigned char> px; // RGB8
+    Canvas(int w_, int h_, unsigned char grey) : w(w_), h(h_), px((size_t)w_ * h_ * 3, grey) {}
+    unsigned char *at(int x, int y)
+    {
+        return &px[((size_t)y * w + x) * 3];
+    }
+};
+
+void draw_error(Canvas &cv, int x0, int y0, const float *err, int w, int h, double vmax)
+{
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            float e = err[(size_t)y * w + x];
+            eaw_error_colour(std::isfinite(e) ? e / vmax : NAN, cv.at(x0 + x, y0 + y));
+        }
+}
+
+void draw_rgb(Canvas &cv, int x0, int y0, const float *const p[3], int w, int h)
+{
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            unsigned char *o = cv.at(x0 + x, y0 + y);
+            for (int c = 0; c < 3; c++) {
+                float v = p[c][(size_t)y * w + x];
+                v = std::isfinite(v) ? std::min(1.0f, std::max(0.0f, v)) : 0.0f;
+                o[c] = (unsigned char)std::lround(v * 255.0f);
+            }
+        }
+}
+
+// Text goes through OIIO's FreeType renderer with DejaVu Sans (Debian fonts-dejavu-core).
+const char *font()
+{
+    static const char *chosen = nullptr;
+    static bool tried = false;
+    if (!tried) {
+        tried = true;
+        for (const char *f : {"DejaVuSans", "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"})
+            if (OIIO::ImageBufAlgo::text_size("0", FONT_PX, f).defined()) {
+                chosen = f;
+                break;
+            }
+    }
+    return chosen;
+}
+
+int text_width(const std::string &s)
+{
+    OIIO::ROI r = font() ? OIIO::ImageBufAlgo::text_size(s, FONT_PX, font()) : OIIO::ROI();
+    return r.defined() ? r.width() : 8 * (int)s.size();
+}
+
+// s shortened with "..." until it fits in w pixels.
+std::string fit(std::string s, int w)
+{
+    if (text_width(s) <= w) return s;
+    while (!s.empty() && text_width(s + "...") > w)
+        s.pop_back();
+    return s.empty() ? "" : s + "...";
+}
+
+std::string num(double v)
+{
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return b;
+}
+
+struct Text {
+    int x, y; // left end of the baseline
+    std::string s;
+};
+
+// Legend at (x0, y0), w wide: the colour bar from 0 (left) to vmax (right), its end values, and
+// a line saying what is shown.
+void legend(Canvas &cv, std::vector<Text> &t, int x0, int y0, int w, double vmax,
+            const std::string &what)
+{
+    int bw = std::max(16, w - 16), bx = x0 + 8;
+    for (int x = 0; x < bw; x++) {
+        unsigned char c[3];
+        eaw_error_colour((double)x / (bw - 1), c);
+        for (int y = y0 + 4; y < y0 + 18; y++)
+            std::memcpy(cv.at(bx + x, y), c, 3);
+    }
+    std::string top = num(vmax);
+    t.push_back({bx, y0 + 33, "0"});
+    t.push_back({bx + bw - text_width(top), y0 + 33, top});
+    t.push_back({bx, y0 + 52, fit(what, w - 16)});
+}
+
+eaw_result save(const char *path, Canvas &cv, const std::vector<Text> &texts, char *errbuf,
+                size_t errlen)
+{
+    OIIO::ImageSpec spec(cv.w, cv.h, 3, OIIO::TypeDesc::UINT8);
+    OIIO::ImageBuf buf(spec, cv.px.data());
+    OIIO::ImageBuf own;
+    own.copy(buf);
+    bool text_ok = font() != nullptr;
+    float col[3] = {0.92f, 0.92f, 0.92f};
+    for (const Text &t : texts)
+        if (text_ok && !t.s.empty())
+            text_ok &= OIIO::ImageBufAlgo::render_text(own, t.x, t.y, t.s, FONT_PX, font(), col);
+    if (!text_ok)
+        std::fprintf(stderr,
+                     "eawdiff: %s: labels not drawn (OpenImageIO found no font); install "
+                     "fonts-dejavu-core\n",
+                     path);
+    // Atomic: a temporary next to the target (keeping the .png suffix for the writer), renamed.
+    std::string p(path), dir = ".", base = p;
+    size_t sl = p.rfind('/');
+    if (sl != std::string::npos) dir = p.substr(0, sl ? sl : 1), base = p.substr(sl + 1);
+    std::string tmp = dir + "/." + base + ".tmp" + std::to_string(getpid()) + ".png";
+    if (!own.write(tmp, OIIO::TypeDesc::UINT8, "png")) {
+        std::string e = own.geterror();
+        std::remove(tmp.c_str());
+        set_err(errbuf, errlen, "cannot write the PNG: " + e);
+        return EAW_ERR_IO;
+    }
+    if (std::rename(tmp.c_str(), path) != 0) {
+        std::remove(tmp.c_str());
+        set_err(errbuf, errlen,
+                std::string("cannot rename the PNG into place: ") + std::strerror(errno));
+        return EAW_ERR_IO;
+    }
+    return EAW_OK;
+}
+
+} // namespace
+
+extern "C" eaw_result eaw_write_error_map(const char *path, const float *err, int w, int h,
+                                          double vmax, const char *what, char *errbuf,
+                                          size_t errlen)
+{
+    if (!path || !err || w < 1 || h < 1 || !(vmax > 0)) return EAW_ERR_ARG;
+    try {
+        // The map keeps its pixel size at the top left; the legend goes below it.
+        int cw = std::max(w, 320);
+        Canvas cv(cw, h + LEGEND_H, 40);
+        draw_error(cv, 0, 0, err, w, h, vmax);
+        std::vector<Text> t;
+        legend(cv, t, 0, h, cw, vmax, std::string(what ? what : "error") + "; cyan = NaN/Inf");
+        return save(path, cv, t, errbuf, errlen);
+    } catch (const std::exception &e) {
+        set_err(errbuf, errlen, e.what());
+        return EAW_ERR_NOMEM;
+    }
+}
+
+extern "C" eaw_result eaw_write_montage(const char *path, const float *const ref[3],
+                                        const float *const test[3], const float *err, int w, int h,
+                                        double vmax, const char *const labels[3], char *errbuf,
+                                        size_t errlen)
+{
+    if (!path || !err || w < 1 || h < 1 || !(vmax > 0)) return EAW_ERR_ARG;
+    try {
+        const int gap = 4;
+        int cw = std::max(3 * w + 2 * gap, 320);
+        Canvas cv(cw, LABEL_H + h + LEGEND_H, 40);
+        draw_rgb(cv, 0, LABEL_H, ref, w, h);
+        draw_rgb(cv, w + gap, LABEL_H, test, w, h);
+        draw_error(cv, 2 * (w + gap), LABEL_H, err, w, h, vmax);
+        std::vector<Text> t;
+        for (int i = 0; i < 3; i++)
+            t.push_back({i * (w + gap) + 2, LABEL_H - 6, fit(labels[i], w - 4)});
+        legend(cv, t, 0, LABEL_H + h, cw, vmax, std::string(labels[2]) + "; cyan = NaN/Inf");
+        return save(path, cv, t, errbuf, errlen);
+    } catch (const std::exception &e) {
+        set_err(errbuf, errlen, e.what());
+        return EAW_ERR_NOMEM;
+    }
+}
