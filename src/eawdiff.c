@@ -895,8 +895,8 @@ static int write_pictures(const options *o, const eaw_display *disp, const image
     int rc = EXIT_WITHIN;
     if (o->diff_image) {
         numbered_path(o->diff_image, index, count, path, sizeof path);
-        if (eaw_write_error_map(path, map, rg->w, rg->h, vmax, "mean |test - reference|", err,
-                                sizeof err) != EAW_OK)
+        if (eaw_write_error_map(path, map, rg->w, rg->h, vmax, "mean |test - ref| over channels",
+                                err, sizeof err) != EAW_OK)
             rc = trouble(path, err, "check the directory exists and is writable");
     }
     if (o->montage && rc == EXIT_WITHIN) {
@@ -913,9 +913,9 @@ static int write_pictures(const options *o, const eaw_display *disp, const image
         } else {
             const char *rb = strrchr(ref->path, '/'), *tb = strrchr(t->path, '/');
             char l0[300], l1[300], l2[100];
-            snprintf(l0, sizeof l0, "reference: %s", rb ? rb + 1 : ref->path);
+            snprintf(l0, sizeof l0, "ref: %s", rb ? rb + 1 : ref->path);
             snprintf(l1, sizeof l1, "test: %s", tb ? tb + 1 : t->path);
-            snprintf(l2, sizeof l2, "error: mean |test - reference| over channels");
+            snprintf(l2, sizeof l2, "error: mean |test - ref|");
             const char *const labels[3] = {l0, l1, l2};
             numbered_path(o->montage, index, count, path, sizeof path);
             if (eaw_write_montage(path, (const float *const *)rp, (const float *const *)tp, map,
