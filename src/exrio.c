@@ -1,6 +1,7 @@
 /* exrio.c: OpenEXR reading and writing through OpenEXRCore (the only file that includes openexr.h).
  */
 #include "exrio.h"
+#include "exrio_imf.h"
 
 #include <openexr.h>
 
@@ -559,6 +560,86 @@ static eaw_result decode_part(reader *r, int pi, eaw_part *p, const unsigned cha
     return res;
 }
 
+/* Reads the NUL-terminated string at *off (at most max bytes with the NUL); 0 if it does not fit.
+ */
+static int header_str(stream *st, int64_t *off, int max, int *empty)
+{
+    char c[256];
+    int64_t n = stream_read(NULL, st, c, (uint64_t)max, (uint64_t)*off, NULL);
+    for (int64_t i = 0; i < n; i++)
+        if (!c[i]) {
+            *empty = i == 0;
+            *off += i + 1;
+            return 1;
+        }
+    return 0;
+}
+
+/* OpenEXR 3.1.5's C++ header reader allocates every attribute's declared size before it reads
+ * the value (OpaqueAttribute::readValueFrom: 1.1 GB for a 305-byte fuzzed file that
+ * OpenEXRCore opens; tests/fuzz). Walk the header(s) the way it will and refuse a declared size
+ * that runs past the end of the file, so that it never allocates more than the file holds. */
+static int header_fits_file(stream *st)
+{
+    uint8_t v[4];
+    if (stream_read(NULL, st, v, 4, 4, NULL) != 4) return 0;
+    int multipart = (v[1] & 0x10) != 0, longnames = (v[1] & 0x04) != 0;
+    int maxname = longnames ? 256 : 32;
+    int64_t off = 8;
+    for (;;) {
+        for (;;) {
+            int empty = 0;
+            if (!header_str(st, &off, maxname, &empty)) return 0;
+            if (empty) break; /* end of this header */
+            if (!header_str(st, &off, maxname, &empty) || empty) return 0;
+            uint8_t b[4];
+            if (stream_read(NULL, st, b, 4, (uint64_t)off, NULL) != 4) return 0;
+            int32_t size = (int32_t)((uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16 |
+                                     (uint32_t)b[3] << 24);
+            off += 4;
+            if (size < 0 || size > st->size - off) return 0;
+            off += size;
+        }
+        if (!multipart) return 1;
+        uint8_t c;
+        if (stream_read(NULL, st, &c, 1, (uint64_t)off, NULL) != 1) return 0;
+        if (!c) return 1; /* the empty header that ends a multi-part list */
+    }
+}
+
+/* OpenEXRCore 3.1 cannot decompress DWAA/DWAB ("not yet implemented in C"): such parts go
+ * through the C++ library of the same OpenEXR release. */
+static eaw_result decode_part_imf(eaw_exr *f, int pi, const unsigned char *want, char *err,
+                                  size_t errlen)
+{
+    eaw_part *p = &f->parts[pi];
+    size_t n = (size_t)(p->nchannels ? p->nchannels : 1);
+    const char **names = malloc(n * sizeof *names);
+    int *is_uint = malloc(n * sizeof *is_uint);
+    void **planes = malloc(n * sizeof *planes);
+    eaw_result res = EAW_ERR_NOMEM;
+    if (!header_fits_file(&((reader *)f->ctx)->st)) {
+        set_err(err, errlen, "corrupt header: an attribute runs past the end of the file");
+        res = EAW_ERR_FORMAT;
+    } else if (names && is_uint && planes) {
+        for (int c = 0; c < p->nchannels; c++) {
+            eaw_channel *ch = &p->channels[c];
+            names[c] = ch->name;
+            is_uint[c] = ch->type == EAW_PIXEL_UINT;
+            planes[c] = !want[c] ? NULL : is_uint[c] ? (void *)ch->udata : (void *)ch->data;
+        }
+        res = (eaw_result)eaw_imf_decode_part(f->path, pi, p->nchannels, names, is_uint, planes,
+                                              p->data_window[0], p->data_window[1], p->width,
+                                              p->height, omp_get_max_threads(), err, errlen);
+    } else {
+        set_err(err, errlen, "out of memory");
+    }
+    free(names);
+    free(is_uint);
+    free(planes);
+    return res;
+}
+
 eaw_result eaw_exr_load(eaw_exr *f, int part, const char *const *names, int nnames, char *err,
                         size_t errlen)
 {
@@ -609,13 +690,12 @@ eaw_result eaw_exr_load(eaw_exr *f, int part, const char *const *names, int nnam
         }
         any = 1;
     }
-    if (res == EAW_OK && any &&
-        (p->compression == EXR_COMPRESSION_DWAA || p->compression == EXR_COMPRESSION_DWAB)) {
-        set_err(err, errlen, "%s compression cannot be decoded by OpenEXRCore 3.1",
-                p->compression == EXR_COMPRESSION_DWAA ? "DWAA" : "DWAB");
-        res = EAW_ERR_UNSUPPORTED;
+    if (res == EAW_OK && any) {
+        if (p->compression == EXR_COMPRESSION_DWAA || p->compression == EXR_COMPRESSION_DWAB)
+            res = decode_part_imf(f, part, want, err, errlen);
+        else
+            res = decode_part(r, part, p, want, err, errlen);
     }
-    if (res == EAW_OK && any) res = decode_part(r, part, p, want, err, errlen);
     if (res != EAW_OK) {
         for (int c = 0; c < p->nchannels; c++) {
             if (!want[c]) continue;

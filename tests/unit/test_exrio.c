@@ -287,11 +287,392 @@ static void test_half_rgb_partial(void)
     eaw_part_free(&p);
 }
 
-int main(void)
+static long file_size(const char *path)
 {
+    struct stat sb;
+    return stat(path, &sb) == 0 ? (long)sb.st_size : -1;
+}
+
+static unsigned char *slurp(const char *path, long *n)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp) return NULL;
+    fseek(fp, 0, SEEK_END);
+    *n = ftell(fp);
+    fseek(fp, 0, SEEK_SET);
+    unsigned char *b = malloc((size_t)*n + 1);
+    if (b && fread(b, 1, (size_t)*n, fp) != (size_t)*n) {
+        free(b);
+        b = NULL;
+    }
+    fclose(fp);
+    return b;
+}
+
+static void spit(const char *path, const void *b, long n)
+{
+    FILE *fp = fopen(path, "wb");
+    CHECK(fp != NULL);
+    if (!fp) return;
+    CHECK(fwrite(b, 1, (size_t)n, fp) == (size_t)n);
+    fclose(fp);
+}
+
+static long find_bytes(const unsigned char *b, long n, const void *pat, long m)
+{
+    for (long i = 0; i + m <= n; i++)
+        if (memcmp(b + i, pat, (size_t)m) == 0) return i;
+    return -1;
+}
+
+static void put_i32(unsigned char *b, int32_t v)
+{
+    uint32_t u = (uint32_t)v;
+    for (int i = 0; i < 4; i++)
+        b[i] = (unsigned char)(u >> (8 * i));
+}
+
+/* One-line reason, lower-case start, without the file name (the CLI prefixes it). */
+static void check_msg(const char *err, const char *must, const char *path)
+{
+    CHECK(err[0] >= 'a' && err[0] <= 'z');
+    CHECK(strchr(err, '\n') == NULL);
+    if (path) CHECK(strstr(err, path) == NULL);
+    if (must && !strstr(err, must)) fprintf(stderr, "message '%s' lacks '%s'\n", err, must);
+    if (must) CHECK(strstr(err, must) != NULL);
+}
+
+static void write_simple(const char *path, int w, int h, int compression)
+{
+    eaw_part p;
+    make_part(&p, NULL, w, h, 0, 0);
+    eaw_write_options o;
+    eaw_write_options_default(&o);
+    o.compression = compression;
+    char err[256];
+    CHECK(eaw_exr_write(path, &p, 1, NULL, &o, NULL, 0, err, sizeof err) == EAW_OK);
+    eaw_part_free(&p);
+}
+
+static void test_open_errors(void)
+{
+    char err[256];
+    eaw_exr *f = (eaw_exr *)1;
+    CHECK(eaw_exr_open("missing.exr", 0, &f, err, sizeof err) == EAW_ERR_IO);
+    CHECK(f == NULL);
+    check_msg(err, "No such file or directory", "missing.exr");
+    CHECK(eaw_exr_open(".", 0, &f, err, sizeof err) == EAW_ERR_IO);
+    check_msg(err, "directory", NULL);
+    spit("text.exr", "this is not an image at all\n", 28);
+    CHECK(eaw_exr_open("text.exr", 0, &f, err, sizeof err) == EAW_ERR_FORMAT);
+    check_msg(err, "not an OpenEXR file", "text.exr");
+    spit("empty.exr", "", 0);
+    CHECK(eaw_exr_open("empty.exr", 0, &f, err, sizeof err) == EAW_ERR_FORMAT);
+    check_msg(err, "not an OpenEXR file", "empty.exr");
+
+    write_simple("good.exr", 64, 64, C_ZIP);
+    long n = 0;
+    unsigned char *b = slurp("good.exr", &n);
+    CHECK(b && n > 1000);
+    if (!b) return;
+    /* header cut short */
+    spit("cut_header.exr", b, 60);
+    CHECK(eaw_exr_open("cut_header.exr", 0, &f, err, sizeof err) == EAW_ERR_FORMAT);
+    check_msg(err, NULL, "cut_header.exr");
+    /* pixel data cut short: the header opens, decoding fails */
+    spit("cut_data.exr", b, n * 6 / 10);
+    eaw_result r = eaw_exr_open("cut_data.exr", 0, &f, err, sizeof err);
+    if (r == EAW_OK) {
+        r = eaw_exr_load(f, 0, NULL, 0, err, sizeof err);
+        for (int c = 0; c < f->parts[0].nchannels; c++)
+            CHECK(!f->parts[0].channels[c].data && !f->parts[0].channels[c].udata);
+        eaw_exr_close(f);
+    }
+    CHECK(r == EAW_ERR_FORMAT);
+    check_msg(err, NULL, "cut_data.exr");
+    /* garbage inside the compressed data of the last chunks */
+    for (long i = n - 400; i < n - 40; i++)
+        b[i] ^= 0x5a;
+    spit("garbled.exr", b, n);
+    r = eaw_exr_open("garbled.exr", 0, &f, err, sizeof err);
+    if (r == EAW_OK) {
+        r = eaw_exr_load(f, 0, NULL, 0, err, sizeof err);
+        eaw_exr_close(f);
+    }
+    CHECK(r == EAW_ERR_FORMAT);
+    check_msg(err, NULL, "garbled.exr");
+    free(b);
+}
+
+/* Rewrites the dataWindow of a file written by us (box2i: 4 little-endian int32). */
+static void patch_data_window(const char *in, const char *out, int32_t x0, int32_t y0, int32_t x1,
+                              int32_t y1)
+{
+    long n = 0;
+    unsigned char *b = slurp(in, &n);
+    CHECK(b != NULL);
+    if (!b) return;
+    long at = find_bytes(b, n, "dataWindow\0box2i\0", 17);
+    CHECK(at > 0);
+    if (at > 0) {
+        unsigned char *v = b + at + 17 + 4;
+        put_i32(v, x0);
+        put_i32(v + 4, y0);
+        put_i32(v + 8, x1);
+        put_i32(v + 12, y1);
+        spit(out, b, n);
+    }
+    free(b);
+}
+
+static void test_limits(void)
+{
+    char err[256];
+    eaw_exr *f = NULL;
+    write_simple("lim.exr", 64, 32, C_ZIP); /* 4 channels: 64*32*4*4 = 32768 bytes as float */
+    CHECK(eaw_exr_open("lim.exr", 32767, &f, err, sizeof err) == EAW_ERR_LIMIT);
+    CHECK(f == NULL);
+    check_msg(err, "data window 64x32 needs", "lim.exr");
+    CHECK(strstr(err, "--max-memory") != NULL);
+    CHECK(eaw_exr_open("lim.exr", 32768, &f, err, sizeof err) == EAW_OK);
+    eaw_exr_close(f);
+
+    patch_data_window("lim.exr", "huge.exr", 0, 0, 999999, 999999);
+    f = NULL;
+    CHECK(eaw_exr_open("huge.exr", (size_t)4 << 30, &f, err, sizeof err) == EAW_ERR_LIMIT);
+    check_msg(err, "data window 1000000x1000000 needs", "huge.exr");
+    /* 1e12 pixels * 4 channels * 4 bytes = 16e12 bytes = 14901 GiB */
+    CHECK(strstr(err, "1.49e+04 GiB") != NULL);
+    CHECK(f == NULL);
+
+    /* a window whose width overflows int */
+    patch_data_window("lim.exr", "overflow.exr", INT32_MIN + 1, 0, INT32_MAX - 1, 31);
+    eaw_result r = eaw_exr_open("overflow.exr", 0, &f, err, sizeof err);
+    CHECK(r == EAW_ERR_LIMIT || r == EAW_ERR_FORMAT);
+    CHECK(f == NULL);
+    check_msg(err, NULL, "overflow.exr");
+    patch_data_window("lim.exr", "inverted.exr", 10, 0, 5, 31);
+    r = eaw_exr_open("inverted.exr", 0, &f, err, sizeof err);
+    CHECK(r == EAW_ERR_FORMAT);
+    CHECK(f == NULL);
+}
+
+static void test_refusals(void)
+{
+    char err[256];
+    eaw_exr *f = NULL;
+    /* subsampled channel: patch xSampling of the first channel entry to 2 */
+    write_simple("sub.exr", 64, 32, C_ZIP);
+    long n = 0;
+    unsigned char *b = slurp("sub.exr", &n);
+    CHECK(b != NULL);
+    if (b) {
+        long at = find_bytes(b, n, "channels\0chlist\0", 16);
+        CHECK(at > 0);
+        /* size, then name "A\0", pixel type (4), pLinear + reserved (4), xSampling (4) */
+        unsigned char *e = b + at + 16 + 4;
+        CHECK(e[0] == 'A' && e[1] == 0);
+        put_i32(e + 2 + 8, 2);
+        spit("sub2.exr", b, n);
+        free(b);
+        CHECK(eaw_exr_open("sub2.exr", 0, &f, err, sizeof err) == EAW_ERR_UNSUPPORTED);
+        check_msg(err, "subsampled", "sub2.exr");
+        CHECK(f == NULL);
+    }
+    /* a view attribute marks one view of a multi-view set */
+    eaw_part p;
+    make_part(&p, NULL, 8, 8, 0, 0);
+    eaw_attr view = {.name = "view", .kind = 1, .s = "left"};
+    CHECK(eaw_exr_write("view.exr", &p, 1, NULL, NULL, &view, 1, err, sizeof err) == EAW_OK);
+    CHECK(eaw_exr_open("view.exr", 0, &f, err, sizeof err) == EAW_ERR_UNSUPPORTED);
+    check_msg(err, "multi-view", "view.exr");
+    eaw_part_free(&p);
+}
+
+static void test_attributes(void)
+{
+    char err[256];
+    eaw_part p;
+    make_part(&p, NULL, 16, 8, 2, 3);
+    const char *longattr = "a.very.long.attribute.name.over.31.characters";
+    eaw_attr in[4] = {
+        {.name = "worldToCamera", .kind = 0},
+        {.name = "owner", .kind = 1, .s = "eaw test"},
+        {.name = "exposure", .kind = 2, .f = 1.5f},
+        {.name = longattr, .kind = 1, .s = "kept"},
+    };
+    for (int i = 0; i < 16; i++)
+        in[0].m[i] = (float)i * 0.5f - 2.0f;
+    CHECK(eaw_exr_write("src.exr", &p, 1, NULL, NULL, in, 4, err, sizeof err) == EAW_OK);
+    eaw_exr *src = open_ok("src.exr");
+    if (!src) return;
+    eaw_attr a;
+    CHECK(eaw_exr_get_attr(src, 0, "owner", &a) == EAW_OK && a.kind == 1 &&
+          strcmp(a.s, "eaw test") == 0);
+    /* copy to a new file, one attribute overridden, another compression, two parts */
+    eaw_attr over = {.name = "owner", .kind = 1, .s = "override"};
+    eaw_part parts[2];
+    make_part(&parts[0], "a", 16, 8, 2, 3);
+    make_part(&parts[1], "b", 5, 5, 0, 0);
+    eaw_write_options o;
+    eaw_write_options_default(&o);
+    o.compression = C_PIZ;
+    CHECK(eaw_exr_write("copy.exr", parts, 2, src, &o, &over, 1, err, sizeof err) == EAW_OK);
+    eaw_exr *f = open_ok("copy.exr");
+    if (f) {
+        CHECK(f->parts[0].compression == C_PIZ);
+        CHECK(eaw_exr_get_attr(f, 0, "worldToCamera", &a) == EAW_OK && a.kind == 0 &&
+              memcmp(a.m, in[0].m, sizeof a.m) == 0);
+        CHECK(eaw_exr_get_attr(f, 0, "owner", &a) == EAW_OK && strcmp(a.s, "override") == 0);
+        CHECK(eaw_exr_get_attr(f, 1, "owner", &a) == EAW_OK && strcmp(a.s, "eaw test") == 0);
+        CHECK(eaw_exr_get_attr(f, 0, "exposure", &a) == EAW_OK && a.kind == 2 && a.f == 1.5f);
+        CHECK(eaw_exr_get_attr(f, 1, longattr, &a) == EAW_OK && strcmp(a.s, "kept") == 0);
+        CHECK(eaw_exr_get_attr(f, 0, "nothere", &a) == EAW_ERR_CHANNELS);
+        CHECK(eaw_exr_get_attr(f, 0, "dataWindow", &a) == EAW_ERR_UNSUPPORTED);
+        CHECK(eaw_exr_load(f, 1, NULL, 0, err, sizeof err) == EAW_OK);
+        compare_part(&f->parts[1], &parts[1], 1, 1, 0);
+        eaw_exr_close(f);
+    }
+    eaw_exr_close(src);
+    eaw_part_free(&p);
+    eaw_part_free(&parts[0]);
+    eaw_part_free(&parts[1]);
+}
+
+static int count_temps(void)
+{
+    int n = 0;
+    DIR *d = opendir(".");
+    if (!d) return -1;
+    struct dirent *e;
+    while ((e = readdir(d)))
+        if (strstr(e->d_name, ".eawtmp-")) n++;
+    closedir(d);
+    return n;
+}
+
+static void test_same_file(void)
+{
+    char err[256];
+    write_simple("in.exr", 16, 16, C_ZIP);
+    long n0 = 0, n1 = 0;
+    unsigned char *before = slurp("in.exr", &n0);
+    CHECK(symlink("in.exr", "alias.exr") == 0);
+    CHECK(link("in.exr", "hard.exr") == 0);
+    eaw_exr *src = open_ok("in.exr");
+    if (!src) return;
+    CHECK(eaw_exr_load(src, 0, NULL, 0, err, sizeof err) == EAW_OK);
+    const char *same[] = {"in.exr", "./in.exr", "alias.exr", "hard.exr"};
+    for (int i = 0; i < 4; i++) {
+        CHECK(eaw_exr_write(same[i], src->parts, 1, src, NULL, NULL, 0, err, sizeof err) ==
+              EAW_ERR_ARG);
+        check_msg(err, "output would overwrite the input", same[i]);
+    }
+    unsigned char *after = slurp("in.exr", &n1);
+    CHECK(before && after && n0 == n1 && memcmp(before, after, (size_t)n0) == 0);
+    CHECK(eaw_exr_write("other.exr", src->parts, 1, src, NULL, NULL, 0, err, sizeof err) == EAW_OK);
+    CHECK(count_temps() == 0);
+    eaw_exr_close(src);
+    free(before);
+    free(after);
+}
+
+static void test_atomic_failures(void)
+{
+    char err[256];
+    eaw_part p;
+    make_part(&p, NULL, 128, 128, 0, 0);
+    CHECK(eaw_exr_write("nodir/out.exr", &p, 1, NULL, NULL, NULL, 0, err, sizeof err) ==
+          EAW_ERR_IO);
+    check_msg(err, "No such file or directory", "out.exr");
+    CHECK(access("nodir", F_OK) != 0);
+
+    /* A full disk, simulated by a file size limit: the old file stays, no temporary is left. */
+    spit("keep.exr", "old", 3);
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid == 0) {
+        /* exec, not just fork: OpenMP's thread pool does not survive a fork */
+        execl("/proc/self/exe", "test_exrio", "fsize-child", (char *)NULL);
+        _exit(4);
+    }
+    int st = -1;
+    CHECK(pid > 0 && waitpid(pid, &st, 0) == pid);
+    CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+    long n = 0;
+    unsigned char *b = slurp("keep.exr", &n);
+    CHECK(b && n == 3 && memcmp(b, "old", 3) == 0);
+    free(b);
+    CHECK(count_temps() == 0);
+
+    /* success replaces the old file */
+    CHECK(eaw_exr_write("keep.exr", &p, 1, NULL, NULL, NULL, 0, err, sizeof err) == EAW_OK);
+    CHECK(file_size("keep.exr") > 1000);
+    CHECK(count_temps() == 0);
+    eaw_part_free(&p);
+}
+
+/* Chunks compress on several threads but must land in order: same bytes for any count. */
+static void test_thread_invariance(void)
+{
+    eaw_part p;
+    make_part(&p, NULL, 200, 300, 0, 0);
+    char err[256];
+    eaw_write_options o;
+    eaw_write_options_default(&o);
+    long n1 = 0, n2 = 0;
+    o.threads = 1;
+    CHECK(eaw_exr_write("t1.exr", &p, 1, NULL, &o, NULL, 0, err, sizeof err) == EAW_OK);
+    o.threads = 2;
+    CHECK(eaw_exr_write("t2.exr", &p, 1, NULL, &o, NULL, 0, err, sizeof err) == EAW_OK);
+    unsigned char *a = slurp("t1.exr", &n1), *b = slurp("t2.exr", &n2);
+    CHECK(a && b && n1 == n2 && memcmp(a, b, (size_t)n1) == 0);
+    free(a);
+    free(b);
+    eaw_exr *f = open_ok("t2.exr");
+    if (f) {
+        CHECK(eaw_exr_load(f, 0, NULL, 0, err, sizeof err) == EAW_OK);
+        compare_part(&f->parts[0], &p, 1, 1, 0);
+        eaw_exr_close(f);
+    }
+    eaw_part_free(&p);
+}
+
+/* Run in a fresh process by test_atomic_failures: a write hitting RLIMIT_FSIZE (EFBIG). */
+static int fsize_child(void)
+{
+    char err[256];
+    eaw_part p;
+    make_part(&p, NULL, 128, 128, 0, 0);
+    struct rlimit rl = {20000, 20000};
+    signal(SIGXFSZ, SIG_IGN);
+    if (setrlimit(RLIMIT_FSIZE, &rl) != 0) return 3;
+    eaw_write_options o;
+    eaw_write_options_default(&o);
+    o.compression = C_NONE;
+    eaw_result r = eaw_exr_write("keep.exr", &p, 1, NULL, &o, NULL, 0, err, sizeof err);
+    eaw_part_free(&p);
+    if (r != EAW_ERR_IO) return 1;
+    if (!strstr(err, "cannot write: File too large")) {
+        fprintf(stderr, "child message: %s\n", err);
+        return 2;
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc > 1 && strcmp(argv[1], "fsize-child") == 0) return fsize_child();
     test_roundtrip_compressions();
     test_half_option();
     test_multipart_and_partial_load();
     test_half_rgb_partial();
+    test_open_errors();
+    test_limits();
+    test_refusals();
+    test_attributes();
+    test_same_file();
+    test_atomic_failures();
+    test_thread_invariance();
     CHECK_DONE();
 }
