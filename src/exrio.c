@@ -410,11 +410,12 @@ int eaw_exr_find(const eaw_part *p, const char *name)
 }
 
 /* Decodes the chunks of one part into the planes of the channels flagged in want.
- * OpenEXRCore 3.1.5's specialised unpackers for 3- and 4-channel all-HALF parts ignore
- * decode_to_ptr == NULL (SIGSEGV, DESIGN) and are only chosen when every filled channel has
- * the same output type and pixel stride; in such parts channel 0 is decoded with a pixel
- * stride of 8 into a scratch buffer (then copied) and unwanted channels into scratch, which
- * sends the part through the generic unpacker. */
+ * OpenEXRCore 3.1.5 picks specialised unpackers for parts of 3 or 4 channels when every
+ * channel it fills is HALF decoded to FLOAT with one pixel stride; they assume every channel is
+ * filled and crash (SIGSEGV, DESIGN) on decode_to_ptr == NULL, e.g. POV-Ray's R,G,B with one
+ * channel asked for, or R,G,B half + Z float asking for R only. In 3- and 4-channel parts,
+ * channel 0 is therefore decoded with a pixel stride of 8 into a scratch buffer (then copied)
+ * and unwanted channels into scratch, which always selects the generic unpacker. */
 static eaw_result decode_part(reader *r, int pi, eaw_part *p, const unsigned char *want, char *err,
                               size_t errlen)
 {
@@ -441,10 +442,7 @@ static eaw_result decode_part(reader *r, int pi, eaw_part *p, const unsigned cha
         }
         nchunks = (long)(((int64_t)p->height + lpc - 1) / lpc);
     }
-    int allhalf = 1;
-    for (int c = 0; c < p->nchannels; c++)
-        if (p->channels[c].type != EAW_PIXEL_HALF) allhalf = 0;
-    int special = allhalf && (p->nchannels == 3 || p->nchannels == 4);
+    int special = p->nchannels == 3 || p->nchannels == 4;
     size_t chunk_px = tiled ? (size_t)tw * (size_t)th : (size_t)lpc * (size_t)p->width;
     const size_t W = (size_t)p->width;
     int failed = 0;
@@ -522,11 +520,15 @@ static eaw_result decode_part(reader *r, int pi, eaw_part *p, const unsigned cha
             }
             if (rv == EXR_ERR_SUCCESS) rv = exr_decoding_run(ctx, pi, &dec);
             if (rv == EXR_ERR_SUCCESS && special && want[0]) {
-                float *dst = p->channels[0].data;
+                /* 4-byte values of either type, copied as bits */
+                uint32_t *dst = p->channels[0].type == EAW_PIXEL_UINT
+                                    ? p->channels[0].udata
+                                    : (uint32_t *)(void *)p->channels[0].data;
+                const uint32_t *src = (const uint32_t *)(void *)scratch0;
                 for (int y = 0; y < ci.height; y++)
                     for (int x = 0; x < ci.width; x++)
                         dst[(y0 + (size_t)y) * W + x0 + (size_t)x] =
-                            scratch0[2 * ((size_t)y * (size_t)ci.width + (size_t)x)];
+                            src[2 * ((size_t)y * (size_t)ci.width + (size_t)x)];
             }
             if (rv != EXR_ERR_SUCCESS) {
 #pragma omp critical(eaw_exr_fail)

@@ -250,31 +250,31 @@ static void test_multipart_and_partial_load(void)
     eaw_part_free(&parts[1]);
 }
 
-/* All-HALF parts of 3 channels (POV-Ray's R,G,B) decoding only some channels: OpenEXRCore
- * 3.1.5 crashes here unless exrio works around it (DESIGN). */
-static void test_half_rgb_partial(void)
+/* Parts of 3 or 4 channels (POV-Ray's half R,G,B; R,G,B half + Z float) decoding only some
+ * channels: OpenEXRCore 3.1.5 crashes here unless exrio works around it (DESIGN). */
+static void test_partial_small_parts(int nch, eaw_pixel_type last)
 {
     eaw_part p;
-    CHECK(eaw_part_init(&p, NULL, 300, 300, 3) == EAW_OK);
-    const char *rgb[] = {"R", "G", "B"};
-    for (int c = 0; c < 3; c++) {
-        CHECK(eaw_part_set_channel(&p, c, rgb[c], EAW_PIXEL_HALF) == EAW_OK);
+    CHECK(eaw_part_init(&p, NULL, 300, 300, nch) == EAW_OK);
+    const char *rgb[] = {"B", "G", "R", "Z"}; /* file order */
+    for (int c = 0; c < nch; c++) {
+        CHECK(eaw_part_set_channel(&p, c, rgb[c], c == 3 ? last : EAW_PIXEL_HALF) == EAW_OK);
         for (int i = 0; i < 300 * 300; i++)
             p.channels[c].data[i] = random_half_value();
     }
     char err[256];
-    CHECK(eaw_exr_write("rgb.exr", &p, 1, NULL, NULL, NULL, 0, err, sizeof err) == EAW_OK);
-    for (int subset = 1; subset < 7; subset++) {
-        eaw_exr *f = open_ok("rgb.exr");
+    CHECK(eaw_exr_write("small.exr", &p, 1, NULL, NULL, NULL, 0, err, sizeof err) == EAW_OK);
+    for (int subset = 1; subset < (1 << nch); subset++) {
+        eaw_exr *f = open_ok("small.exr");
         if (!f) continue;
-        const char *names[3];
+        const char *names[4];
         int nn = 0;
-        for (int c = 0; c < 3; c++)
+        for (int c = 0; c < nch; c++)
             if (subset & (1 << c)) names[nn++] = rgb[c];
         CHECK(eaw_exr_load(f, 0, names, nn, err, sizeof err) == EAW_OK);
-        for (int c = 0; c < 3; c++) {
+        for (int c = 0; c < nch; c++) {
             int gi = eaw_exr_find(&f->parts[0], rgb[c]);
-            CHECK(gi >= 0);
+            CHECK(gi == c);
             const float *d = f->parts[0].channels[gi].data;
             if (!(subset & (1 << c))) {
                 CHECK(d == NULL);
@@ -666,7 +666,9 @@ int main(int argc, char **argv)
     test_roundtrip_compressions();
     test_half_option();
     test_multipart_and_partial_load();
-    test_half_rgb_partial();
+    test_partial_small_parts(3, EAW_PIXEL_HALF);
+    test_partial_small_parts(4, EAW_PIXEL_HALF);
+    test_partial_small_parts(4, EAW_PIXEL_FLOAT);
     test_open_errors();
     test_limits();
     test_refusals();
