@@ -3,6 +3,7 @@
 # Checks: same channel list (or only colour+alpha), same windows, attributes kept, every
 # non-colour channel bit-identical, colour finite and changed but close in mean.
 import sys
+import subprocess
 import numpy as np
 import OpenImageIO as oiio
 
@@ -38,6 +39,20 @@ for p in si.extra_attribs:
         errors.append(f"attribute {p.name} lost")
     elif str(q) != str(p.value):
         errors.append(f"attribute {p.name}: {p.value!r} -> {q!r}")
+
+
+def exr_types(path):
+    """Channel types as OpenEXR's own exrheader reports them (OIIO may widen mixed types)."""
+    types = {}
+    for line in subprocess.run(["exrheader", path], capture_output=True, text=True).stdout.split("\n"):
+        line = line.strip()
+        if ", sampling" in line and "-bit" in line:
+            name, rest = line.rsplit(", ", 2)[0], line.rsplit(", ", 2)[1]
+            types[name] = rest
+    return types
+
+
+ti_all, to_all = exr_types(inp), exr_types(outp)
 pi = bi.get_pixels(oiio.FLOAT)
 po = bo.get_pixels(oiio.FLOAT)
 for n in want:
@@ -50,14 +65,14 @@ for n in want:
             errors.append(f"{n}: colour not denoised (identical to input)")
         if abs(float(a.mean()) - float(b.mean())) > 0.1 * abs(float(a.mean())) + 1e-3:
             errors.append(f"{n}: mean moved {a.mean()} -> {b.mean()}")
-        t = so.channelformat(names_o.index(n))
-        if half and t != oiio.HALF:
+        t = to_all.get(n)
+        if half and t != "16-bit floating-point":
             errors.append(f"{n}: not half with --half: {t}")
     elif not np.array_equal(a.view(np.uint32), b.view(np.uint32)):
         errors.append(f"{n}: not bit-identical ({np.count_nonzero(a != b)} pixels differ)")
     if n not in colour:
-        ti, to = si.channelformat(names_i.index(n)), so.channelformat(names_o.index(n))
-        if str(ti) != str(to):
+        ti, to = ti_all.get(n), to_all.get(n)
+        if ti is None or ti != to:
             errors.append(f"{n}: type {ti} -> {to}")
 for e in errors:
     print("FAIL:", e)

@@ -5,7 +5,11 @@
 import sys
 import bpy
 
-out = sys.argv[sys.argv.index("--") + 1] if "--" in sys.argv else "."
+args = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+out = args[0] if args else "."
+# Optional: WxH SPP NAME renders one frame of that size instead of the committed set
+# (the 1080p speed measurement uses "1920x1080 4 blender34_1080p.exr").
+custom = args[1:4] if len(args) >= 4 else None
 
 bpy.ops.wm.read_factory_settings(use_empty=True)
 scene = bpy.context.scene
@@ -14,8 +18,8 @@ scene.cycles.device = "CPU"
 scene.cycles.seed = 7
 scene.cycles.use_denoising = False
 scene.cycles.use_adaptive_sampling = False
-scene.render.resolution_x = 64
-scene.render.resolution_y = 40
+scene.render.resolution_x, scene.render.resolution_y = (
+    map(int, custom[0].split("x")) if custom else (64, 40))
 scene.render.resolution_percentage = 100
 scene.render.film_transparent = False
 
@@ -79,8 +83,11 @@ settings = scene.render.image_settings
 settings.file_format = "OPEN_EXR_MULTILAYER"
 settings.exr_codec = "ZIP"
 
-for spp, depth, name in ((4, "32", "blender34_4spp.exr"), (4, "16", "blender34_4spp_half.exr"),
-                         (256, "32", "blender34_ref.exr")):
+jobs = ((4, "32", "blender34_4spp.exr"), (4, "16", "blender34_4spp_half.exr"),
+        (256, "32", "blender34_ref.exr"))
+if custom:
+    jobs = ((int(custom[1]), "32", custom[2]),)
+for spp, depth, name in jobs:
     scene.cycles.samples = spp
     settings.color_depth = depth
     scene.render.filepath = out + "/" + name
