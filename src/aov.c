@@ -55,41 +55,43 @@ static void ref_clear(eaw_aov_ref *r)
     r->chan[0] = r->chan[1] = r->chan[2] = -1;
 }
 
-/* The layer a channel belongs to: the text before the first dot of a Layer.Pass.Chan name; in a
- * multi-part file without such a prefix, the part name. */
-static void channel_layer(const eaw_exr *f, int part, const char *name, char *layer, size_t n)
+/* The view layer a channel belongs to: the text before the first dot of a Layer.Pass.Chan name;
+ * "" for Pass.Chan and bare names. Parts of a multi-part file are passes, not view layers. */
+static void channel_layer(const char *name, char *layer, size_t n)
 {
     const char *last = strrchr(name, '.');
     const char *first = strchr(name, '.');
     layer[0] = 0;
-    if (last && first && first != last) {
-        size_t len = (size_t)(first - name);
-        if (len >= n) len = n - 1;
-        memcpy(layer, name, len);
-        layer[len] = 0;
-    } else if (f->nparts > 1 && f->parts[part].name) {
-        snprintf(layer, n, "%s", f->parts[part].name);
-    }
+    if (last && first && first != last) snprintf(layer, n, "%.*s", (int)(first - name), name);
 }
 
-/* Full channel name for (layer, pass, suffix) as it would be stored in `part`. */
+/* Whether a part's name says it holds some AOV other than colour (a part per pass). */
+static int aov_part(const eaw_part *p)
+{
+    if (!p->name) return 0;
+    for (int k = EAW_AOV_NORMAL; k < EAW_AOV_ALPHA; k++)
+        for (int i = 0; passes_of[k][i]; i++)
+            if (passes_of[k][i][0] && strcasecmp(p->name, passes_of[k][i]) == 0) return 1;
+    return 0;
+}
+
+/* Channel index of (layer, pass, suffix) in `part`, or -1. A part named after the pass may
+ * store its channels with the bare suffix (X, Y, Z). */
 static int lookup(const eaw_exr *f, int part, const char *layer, const char *pass,
                   const char *suffix)
 {
     char name[512];
     const eaw_part *p = &f->parts[part];
-    int pn_layer = f->nparts > 1 && p->name && layer[0] && strcmp(p->name, layer) == 0;
-    if (!pass[0]) {
-        if (layer[0] && !pn_layer) return -1;
-        return eaw_exr_find(p, suffix);
-    }
+    if (!pass[0]) return layer[0] || aov_part(p) ? -1 : eaw_exr_find(p, suffix);
     if (layer[0]) {
         snprintf(name, sizeof name, "%s.%s.%s", layer, pass, suffix);
-        int i = eaw_exr_find(p, name);
-        if (i >= 0 || !pn_layer) return i;
+        return eaw_exr_find(p, name);
     }
     snprintf(name, sizeof name, "%s.%s", pass, suffix);
-    return eaw_exr_find(p, name);
+    int i = eaw_exr_find(p, name);
+    if (i < 0 && f->nparts > 1 && p->name && strcasecmp(p->name, pass) == 0)
+        i = eaw_exr_find(p, suffix);
+    return i;
 }
 
 /* Try one pass name in one layer for a kind; fills ref on success. */
@@ -181,7 +183,7 @@ static int color_layers(const eaw_exr *f, char layers[][128], int max)
     for (int p = 0; p < f->nparts; p++) {
         for (int c = 0; c < f->parts[p].nchannels; c++) {
             char layer[128];
-            channel_layer(f, p, f->parts[p].channels[c].name, layer, sizeof layer);
+            channel_layer(f->parts[p].channels[c].name, layer, sizeof layer);
             int seen = 0;
             for (int i = 0; i < n; i++)
                 seen |= strcmp(layers[i], layer) == 0;
