@@ -3,7 +3,8 @@
 own decode dumped as the reference, and checks of files our writer made, read back by OIIO.
 
   oiio_files.py gen DIR           write DIR/*.exr, DIR/*.ref (raw values) and DIR/*.txt (manifest)
-  oiio_files.py verify SRC OUT [half]   OUT (written by eaw) matches SRC as read by OIIO
+  oiio_files.py dump FILE.exr      write FILE.ref and FILE.txt for a file made elsewhere
+  oiio_files.py verify SRC,OUT[,half] ...   each OUT (written by eaw) matches SRC as OIIO reads it
 
 Manifest line: part TAB channel TAB f|u TAB width TAB height TAB xmin TAB ymin TAB byte offset.
 """
@@ -216,7 +217,9 @@ def verify(src, out, half):
         for k, v in na.items():
             if k in ("compression", "openexr:lineOrder", "oiio:subimages", "openexr:chunkCount",
                      "openexr:levelmode", "openexr:roundingmode", "textureformat",
-                     "wrapmodes", "fovcot", "oiio:ColorSpace"):
+                     "wrapmodes", "fovcot", "oiio:ColorSpace",
+                     # kept only when the output is DWA too
+                     "openexr:dwaCompressionLevel"):
                 continue
             if k not in nb or (nb[k] != v and not (isinstance(v, float) and abs(nb[k] - v) < 1e-7)):
                 print("FAIL: part %d attribute %s: %r -> %r" % (sub, k, v, nb.get(k)))
@@ -247,7 +250,13 @@ def verify(src, out, half):
 if __name__ == "__main__":
     if len(sys.argv) >= 3 and sys.argv[1] == "gen":
         gen(sys.argv[2])
-    elif len(sys.argv) >= 4 and sys.argv[1] == "verify":
-        sys.exit(verify(sys.argv[2], sys.argv[3], len(sys.argv) > 4 and sys.argv[4] == "half"))
+    elif len(sys.argv) == 3 and sys.argv[1] == "dump":
+        dump(sys.argv[2])
+    elif len(sys.argv) >= 3 and sys.argv[1] == "verify":
+        bad = 0
+        for arg in sys.argv[2:]:
+            f = arg.split(",")
+            bad += verify(f[0], f[1], len(f) > 2 and f[2] == "half")
+        sys.exit(1 if bad else 0)
     else:
         sys.exit(__doc__)
