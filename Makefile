@@ -45,7 +45,7 @@ BINS = $(BUILD)/eawdenoise $(if $(wildcard src/eawdiff.c),$(BUILD)/eawdiff) \
        $(if $(TRACE_C),$(BUILD)/eawtrace)
 LIBA = $(BUILD)/libeaw.a
 
-.PHONY: all deps deps-check test test-farm demo bench testdata install uninstall clean fuzz
+.PHONY: all deps deps-check deps-test deps-test-check test test-farm demo bench testdata install uninstall clean fuzz
 .DEFAULT_GOAL := all
 
 all: deps-check $(BINS)
@@ -87,7 +87,7 @@ $(BUILD)/eawtrace: $(TRACE_OBJ) $(LIBA)
 	$(CXX) -o $@ $^ -lembree3 $(LDLIBS_BASE) $(LDLIBS_CXX) $(LDFLAGS)
 
 # The suite: tests/run builds each unit test against libeaw and runs every script.
-test: all
+test: deps-test-check all
 	BUILD=$(BUILD) CC="$(CC)" CFLAGS_T="$(CFLAGS_BASE)" LDLIBS_T="$(LDLIBS_BASE) $(LDLIBS_CXX)" \
 	    sh tests/run
 
