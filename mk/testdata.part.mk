@@ -26,11 +26,9 @@ testdata: $(TD_INPUTS) $(TD_REFS) $(TD_1080)
 	    END { printf "testdata: %s up to date; %.0f rays in %.1f s render time, %.2f Mrays/s\n", \
 	    "$(TESTDATA)/", r, t, t > 0 ? r / t / 1e6 : 0 }'
 
-$(TESTDATA):
-	mkdir -p $@
-
 define td_input
-$(TESTDATA)/%_$(1)spp.exr: $(TD_DEPS) | $(BUILD)/eawtrace $(TESTDATA)
+$(TESTDATA)/%_$(1)spp.exr: $(TD_DEPS) | $(BUILD)/eawtrace
+	@mkdir -p $(TESTDATA)
 	$(TD_RUN) --scene $$* --size $(TD_SIZE) --spp $(1) --seed $(1) -o $$@ 2>$$@.log || { cat $$@.log; exit 1; }
 endef
 $(foreach n,1 4 16,$(eval $(call td_input,$(n))))
@@ -39,5 +37,6 @@ $(TESTDATA)/%_ref.exr: $(TESTDATA)/%_16spp.exr $(TD_DEPS) | $(BUILD)/eawtrace
 	$(TD_RUN) --scene $* --size $(TD_SIZE) --spp $(TD_REF_SPP) --seed $(TD_REF_SEED) \
 	    --ref-check $< --ref-ratio 0.1 -o $@ 2>$@.log || { cat $@.log; exit 1; }
 
-$(TD_1080): $(TD_DEPS) | $(BUILD)/eawtrace $(TESTDATA)
+$(TD_1080): $(TD_DEPS) | $(BUILD)/eawtrace
+	@mkdir -p $(TESTDATA)
 	$(TD_RUN) --scene atrium --size 1920x1080 --spp 4 --seed 4 -o $@ 2>$@.log || { cat $@.log; exit 1; }

@@ -141,26 +141,27 @@ static eaw_result build_shadows(eaw_tr_scene *s)
     MAT(floor, textured(v3_(0.7f, 0.7f, 0.7f), v3_(0.5f, 0.5f, 0.52f), EAW_TR_TEX_NOISE, 3.0f));
     MAT(wall, diffuse(v3_(0.7f, 0.68f, 0.65f)));
     MAT(rod, diffuse(v3_(0.5f, 0.45f, 0.4f)));
-    MAT(light, emitter(v3_(60.0f, 60.0f, 60.0f)));
+    MAT(light, emitter(v3_(40.0f, 40.0f, 40.0f)));
     TRY(eaw_tr_quad(s, v3_(-4, 0, 3), v3_(4, 0, 3), v3_(4, 0, -2), v3_(-4, 0, -2), floor));
     TRY(eaw_tr_quad(s, v3_(-4, 0, -2), v3_(4, 0, -2), v3_(4, 4, -2), v3_(-4, 4, -2), wall));
     /* A fence of thin rods and a lattice above it: fine geometry casting sharp shadows. */
     for (int i = 0; i < 13; i++) {
         float x = -1.5f + 0.25f * i;
-        TRY(eaw_tr_rod(s, v3_(x, 0, 0), v3_(x, 1.2f, 0), 0.012f, 8, rod));
+        TRY(eaw_tr_rod(s, v3_(x, 0, 0), v3_(x, 1.2f, 0), 0.025f, 8, rod));
     }
-    TRY(eaw_tr_rod(s, v3_(-1.6f, 1.2f, 0), v3_(1.6f, 1.2f, 0), 0.02f, 8, rod));
+    TRY(eaw_tr_rod(s, v3_(-1.6f, 1.2f, 0), v3_(1.6f, 1.2f, 0), 0.03f, 8, rod));
     for (int i = 0; i < 9; i++) {
         float z = -1.0f + 0.25f * i;
-        TRY(eaw_tr_rod(s, v3_(-1.2f, 2.0f, z), v3_(1.2f, 2.0f, z + 0.3f), 0.01f, 8, rod));
+        TRY(eaw_tr_rod(s, v3_(-1.2f, 2.0f, z), v3_(1.2f, 2.0f, z + 0.3f), 0.02f, 8, rod));
     }
     TRY(eaw_tr_sphere(s, v3_(1.9f, 0.4f, 0.6f), 0.4f, 32, wall));
-    /* A small area light (slightly soft edges) and two point lights (hard edges). */
+    /* A small area light (slightly soft edges) and two point lights (hard edges): the main one
+     * behind the fence throws its shadow across the floor towards the camera. */
     float l = 0.08f;
     TRY(eaw_tr_quad(s, v3_(-2.0f - l, 3.0f, -l), v3_(-2.0f + l, 3.0f, -l), v3_(-2.0f + l, 3.0f, l),
                     v3_(-2.0f - l, 3.0f, l), light));
-    TRY(eaw_tr_add_point_light(s, v3_(0.6f, 3.2f, 1.2f), v3_(9.0f, 7.0f, 5.0f)));
-    TRY(eaw_tr_add_point_light(s, v3_(2.5f, 1.6f, 2.2f), v3_(1.5f, 2.5f, 4.0f)));
+    TRY(eaw_tr_add_point_light(s, v3_(0.3f, 2.4f, -0.9f), v3_(8.0f, 6.4f, 4.8f)));
+    TRY(eaw_tr_add_point_light(s, v3_(3.2f, 0.9f, 1.8f), v3_(1.5f, 2.5f, 4.0f)));
     s->cam =
         (eaw_tr_camera){v3_(0.3f, 1.5f, 4.2f), v3_(0, 0.6f, 0), v3_(0, 1, 0), 45.0f, 20.0f, 0.15f};
     return EAW_OK;

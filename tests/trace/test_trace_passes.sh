@@ -7,6 +7,8 @@ for s in box glossy sky atrium shadows; do
     "$EAWTRACE" --scene $s --size 32x24 --spp 4 --seed 9 -q -o $s.exr || fail "$s: render failed"
 done
 $CHK channels box.exr "$ROOT/tests/trace/data/blender34_passes.exr" || fail "channel list"
+# The law below is Blender's own: the genuine Cycles file obeys it to float rounding.
+$CHK composition "$ROOT/tests/trace/data/blender34_passes.exr" || fail "Blender's file breaks the composition law"
 $CHK attrs box.exr worldToCamera worldToNDC eawtrace:spp eawtrace:seed eawtrace:scene || fail "attributes"
 for s in box glossy sky atrium shadows; do
     $CHK composition $s.exr || fail "$s: composition law"
