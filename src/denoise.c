@@ -79,16 +79,33 @@ static eaw_result load_ref(eaw_exr *f, const eaw_aov_ref *ref, const float *plan
     return EAW_OK;
 }
 
-eaw_result eaw_denoise_file(const eaw_denoise_opts *o, eaw_denoise_stats *st, char *err,
-                            size_t errlen, const char **errfile)
+/* A frame between stages: the open inputs, the planes the filter reads, its output. */
+struct eaw_denoise_job {
+    const eaw_denoise_opts *o;
+    eaw_denoise_stats *st;
+    eaw_exr *files[EAW_AOV_COUNT]; /* [0] main input; [k] separate AOV file of kind k */
+    eaw_frame frame;
+    float *out[3];
+    double t0;
+};
+
+void eaw_denoise_job_free(eaw_denoise_job *j)
 {
-    eaw_exr *files[EAW_AOV_COUNT] = {0}; /* [0] main input; [k] separate AOV file of kind k */
-    float *out[3] = {0};
-    eaw_part *wparts = NULL;
-    int nw = 0;
+    if (!j) return;
+    for (int i = 0; i < 3; i++)
+        free(j->out[i]);
+    for (int k = 0; k < EAW_AOV_COUNT; k++)
+        eaw_exr_close(j->files[k]);
+    free(j);
+}
+
+eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
+                            eaw_denoise_job **jobp, char *err, size_t errlen, const char **errfile)
+{
     eaw_result r = EAW_OK;
     double t0 = now();
 
+    *jobp = NULL;
     memset(st, 0, sizeof *st);
     err[0] = 0;
     *errfile = o->input;
@@ -107,12 +124,21 @@ eaw_result eaw_denoise_file(const eaw_denoise_opts *o, eaw_denoise_stats *st, ch
                 return EAW_ERR_ARG;
             }
     }
+    eaw_denoise_job *j = calloc(1, sizeof *j);
+    if (!j) {
+        snprintf(err, errlen, "out of memory");
+        return EAW_ERR_NOMEM;
+    }
+    j->o = o;
+    j->st = st;
+    j->t0 = t0;
+    eaw_exr **files = j->files;
 
     r = eaw_exr_open(o->input, o->max_memory, &files[0], err, errlen);
-    if (r != EAW_OK) goto done;
+    if (r != EAW_OK) goto fail;
     eaw_exr *in = files[0];
     r = eaw_aov_detect(in, &o->ov, &st->map, err, errlen);
-    if (r != EAW_OK) goto done;
+    if (r != EAW_OK) goto fail;
     const eaw_part *cpart = &in->parts[st->map.aov[EAW_AOV_COLOR].part];
     st->width = cpart->width;
     st->height = cpart->height;
@@ -123,12 +149,12 @@ eaw_result eaw_denoise_file(const eaw_denoise_opts *o, eaw_denoise_stats *st, ch
         if (!o->aov_file[k]) continue;
         *errfile = o->aov_file[k];
         r = eaw_exr_open(o->aov_file[k], o->max_memory, &files[k], err, errlen);
-        if (r != EAW_OK) goto done;
+        if (r != EAW_OK) goto fail;
         eaw_aov_ref ref;
         r = eaw_aov_detect_one(files[k], (eaw_aov_kind)k, o->ov.pass[k], &ref, err, errlen);
-        if (r != EAW_OK) goto done;
+        if (r != EAW_OK) goto fail;
         r = check_window(cpart, &files[k]->parts[ref.part], err, errlen);
-        if (r != EAW_OK) goto done;
+        if (r != EAW_OK) goto fail;
         st->map.aov[k] = ref;
         st->map_file[k] = o->aov_file[k];
     }
@@ -139,22 +165,22 @@ eaw_result eaw_denoise_file(const eaw_denoise_opts *o, eaw_denoise_stats *st, ch
             if (files[k])
                 fprintf(o->list_out, "  %s from %s\n", eaw_aov_kind_name((eaw_aov_kind)k),
                         o->aov_file[k]);
-        goto done;
+        goto fail; /* nothing more to do: not a failure, r is EAW_OK */
     }
 
     /* Decode: everything when carrying the other passes to the output, else only what is used. */
-    eaw_frame frame = {0};
-    frame.width = st->width;
-    frame.height = st->height;
+    eaw_frame *frame = &j->frame;
+    frame->width = st->width;
+    frame->height = st->height;
     if (o->output && !o->only_color) {
         for (int p = 0; p < in->nparts; p++) {
             r = eaw_exr_load(in, p, NULL, 0, err, errlen);
-            if (r != EAW_OK) goto done;
+            if (r != EAW_OK) goto fail;
         }
     }
     const float *dummy[3];
-    const float **slot[EAW_AOV_COUNT] = {frame.color, frame.normal, frame.position, frame.albedo,
-                                         dummy,       dummy,        dummy};
+    const float **slot[EAW_AOV_COUNT] = {
+        frame->color, frame->normal, frame->position, frame->albedo, dummy, dummy, dummy};
     for (int k = 0; k < EAW_AOV_COUNT; k++) {
         const eaw_aov_ref *ref = &st->map.aov[k];
         eaw_exr *f = files[k] ? files[k] : in;
@@ -164,11 +190,11 @@ eaw_result eaw_denoise_file(const eaw_denoise_opts *o, eaw_denoise_stats *st, ch
         if (slot[k] == dummy && o->params.mode == EAW_MODE_LITERAL) continue;
         const float *planes[3] = {0};
         r = load_ref(f, ref, planes, err, errlen);
-        if (r != EAW_OK) goto done;
+        if (r != EAW_OK) goto fail;
         if (slot[k] != dummy)
             for (int i = 0; i < ref->nchan; i++)
                 slot[k][i] = planes[i];
-        if (k == EAW_AOV_VARIANCE) frame.variance = planes[0];
+        if (k == EAW_AOV_VARIANCE) frame->variance = planes[0];
         const char *names[3];
         int n = eaw_aov_channel_names(f, ref, names);
         for (int i = 0; i < n; i++)
@@ -182,36 +208,58 @@ eaw_result eaw_denoise_file(const eaw_denoise_opts *o, eaw_denoise_stats *st, ch
             snprintf(st->map_names[EAW_AOV_ALPHA][0], sizeof st->map_names[0][0], "%s", names[0]);
         if (n && o->output) {
             r = eaw_exr_load(in, st->map.aov[EAW_AOV_ALPHA].part, names, 1, err, errlen);
-            if (r != EAW_OK) goto done;
+            if (r != EAW_OK) goto fail;
         }
     }
     st->t_read = now() - t0;
-    if (!o->output) goto done;
+    st->t_total = now() - t0;
+    if (!o->output) goto fail; /* read only: done */
+    *jobp = j;
+    return EAW_OK;
 
-    /* Filter. */
+fail:
+    st->t_total = now() - t0;
+    eaw_denoise_job_free(j);
+    return r;
+}
+
+eaw_result eaw_denoise_filter(eaw_denoise_job *j, char *err, size_t errlen, const char **errfile)
+{
+    const eaw_denoise_opts *o = j->o;
+    eaw_denoise_stats *st = j->st;
     double t1 = now();
+    *errfile = o->input;
     size_t npix = (size_t)st->width * (size_t)st->height;
     for (int i = 0; i < 3; i++) {
-        out[i] = malloc(npix * sizeof(float));
-        if (!out[i]) {
-            r = EAW_ERR_NOMEM;
+        j->out[i] = malloc(npix * sizeof(float));
+        if (!j->out[i]) {
             snprintf(err, errlen, "out of memory for a %dx%d image", st->width, st->height);
-            goto done;
+            return EAW_ERR_NOMEM;
         }
     }
-    r = eaw_filter(&frame, out, &o->params, &st->report);
+    eaw_result r = eaw_filter(&j->frame, j->out, &o->params, &st->report);
     if (r != EAW_OK) {
         snprintf(err, errlen, "filter failed: %s", eaw_result_string(r));
-        goto done;
+        return r;
     }
     st->t_filter = now() - t1;
+    return EAW_OK;
+}
+
+eaw_result eaw_denoise_write(eaw_denoise_job *j, char *err, size_t errlen, const char **errfile)
+{
+    const eaw_denoise_opts *o = j->o;
+    eaw_denoise_stats *st = j->st;
+    eaw_exr *in = j->files[0];
+    eaw_result r = EAW_OK;
+    double t2 = now();
 
     /* Write: the input's parts with the colour replaced in place, or the colour alone. */
-    double t2 = now();
     const eaw_aov_ref *c = &st->map.aov[EAW_AOV_COLOR];
     const eaw_aov_ref *a = &st->map.aov[EAW_AOV_ALPHA];
-    nw = o->only_color ? 1 : in->nparts;
-    wparts = calloc((size_t)nw, sizeof *wparts);
+    const eaw_part *cpart = &in->parts[c->part];
+    int nw = o->only_color ? 1 : in->nparts;
+    eaw_part *wparts = calloc((size_t)nw, sizeof *wparts);
     if (!wparts) {
         r = EAW_ERR_NOMEM;
         goto done;
@@ -234,7 +282,7 @@ eaw_result eaw_denoise_file(const eaw_denoise_opts *o, eaw_denoise_stats *st, ch
             if (o->only_color && is_color < 0 && !is_alpha) continue;
             eaw_channel cc = src->channels[ch];
             if (is_color >= 0) {
-                cc.data = out[is_color];
+                cc.data = j->out[is_color];
                 cc.udata = NULL;
                 cc.type = o->half ? EAW_PIXEL_HALF : EAW_PIXEL_FLOAT;
                 if (!o->half && src->channels[ch].type == EAW_PIXEL_HALF)
@@ -250,15 +298,24 @@ eaw_result eaw_denoise_file(const eaw_denoise_opts *o, eaw_denoise_stats *st, ch
     st->t_write = now() - t2;
 
 done:
-    st->t_total = now() - t0;
+    st->t_total = now() - j->t0;
     if (wparts)
         for (int p = 0; p < nw; p++)
             free(wparts[p].channels);
     free(wparts);
-    for (int i = 0; i < 3; i++)
-        free(out[i]);
-    for (int k = 0; k < EAW_AOV_COUNT; k++)
-        eaw_exr_close(files[k]);
+    return r;
+}
+
+eaw_result eaw_denoise_file(const eaw_denoise_opts *o, eaw_denoise_stats *st, char *err,
+                            size_t errlen, const char **errfile)
+{
+    eaw_denoise_job *j = NULL;
+    eaw_result r = eaw_denoise_read(o, st, &j, err, errlen, errfile);
+    if (r != EAW_OK || !j) return r;
+    r = eaw_denoise_filter(j, err, errlen, errfile);
+    if (r == EAW_OK) r = eaw_denoise_write(j, err, errlen, errfile);
+    st->t_total = now() - j->t0;
+    eaw_denoise_job_free(j);
     return r;
 }
 

@@ -40,6 +40,17 @@ typedef struct eaw_denoise_stats {
 eaw_result eaw_denoise_file(const eaw_denoise_opts *o, eaw_denoise_stats *st, char *err,
                             size_t errlen, const char **errfile);
 
+/* The same in three stages, so that a sequence can read one frame while it filters another and
+ * writes a third (sequence.c). read opens, maps and decodes; with o->list_out or no o->output it
+ * does all there is to do and leaves *job NULL. filter and write keep pointers to o and st, which
+ * must outlive the job. Stages of different jobs may run concurrently. */
+typedef struct eaw_denoise_job eaw_denoise_job;
+eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st, eaw_denoise_job **job,
+                            char *err, size_t errlen, const char **errfile);
+eaw_result eaw_denoise_filter(eaw_denoise_job *job, char *err, size_t errlen, const char **errfile);
+eaw_result eaw_denoise_write(eaw_denoise_job *job, char *err, size_t errlen, const char **errfile);
+void eaw_denoise_job_free(eaw_denoise_job *job);
+
 /* --json: one object describing a finished frame. */
 void eaw_denoise_json(FILE *out, const eaw_denoise_opts *o, const eaw_denoise_stats *st);
 

@@ -7,9 +7,13 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "denoise.h"
+#include "frames.h"
+#include "sequence.h"
+#include "tmpfiles.h"
 
 #define PROG "eawdenoise"
 
@@ -18,6 +22,7 @@ enum { EXIT_OK = 0, EXIT_FAILED = 1, EXIT_USAGE = 2 };
 static void usage(FILE *out)
 {
     fputs("Usage: " PROG " INPUT.exr -o OUTPUT.exr [options]\n"
+          "       " PROG " 'IN_####.exr' -o 'OUT_####.exr' [--frames SPEC] [options]\n"
           "       " PROG " --list INPUT.exr\n"
           "Denoise a path-traced OpenEXR frame with the edge-avoiding a-trous wavelet filter\n"
           "(Dammertz et al. 2010), guided by the normal and position AOVs found in the file.\n"
@@ -48,6 +53,17 @@ static void usage(FILE *out)
           "      --only-color         write only the colour (and alpha), not the other passes\n"
           "      --max-memory SIZE    refuse inputs needing more (e.g. 8G; default half of RAM)\n"
           "\n"
+          "Sequences (a frame number in the names: #### one # per digit, @, %04d):\n"
+          "      --frames SPEC        e.g. 1-240, 1-240x2, 1-240:2, 1-240y2, 1,3,5-9\n"
+          "                           (default: the range of the input files that exist)\n"
+          "      --missing error|skip an absent input frame fails (default) or is passed over\n"
+          "      --skip-existing      leave outputs that exist alone (resume a run)\n"
+          "      --shard K/N          every N-th frame from the K-th (0 <= K < N)\n"
+          "      --shard auto         the shard of this Slurm array task\n"
+          "      --shard-mode M       roundrobin (default) or block (contiguous runs)\n"
+          "      --pipeline-depth N   frames in flight, 1 to 8 (default 3: read, filter and\n"
+          "                           write overlap; 1 = one stage at a time)\n"
+          "\n"
           "Reporting:\n"
           "  -v, --verbose            mapping, parameters and times on stderr\n"
           "  -q, --quiet              errors only\n"
@@ -55,7 +71,8 @@ static void usage(FILE *out)
           "  -h, --help               this help\n"
           "  -V, --version            version\n"
           "\n"
-          "Exit status: 0 done, 1 an input failed, 2 usage error. See eawdenoise(1).\n",
+          "Exit status: 0 done, 1 an input or frame failed, 2 usage error, 128+N stopped by\n"
+          "signal N (SIGINT, SIGTERM). See eawdenoise(1).\n",
           out);
 }
 
@@ -179,7 +196,13 @@ enum {
     OPT_HALF,
     OPT_ONLY_COLOR,
     OPT_MAX_MEMORY,
-    OPT_JSON
+    OPT_JSON,
+    OPT_FRAMES,
+    OPT_MISSING,
+    OPT_SKIP_EXISTING,
+    OPT_SHARD,
+    OPT_SHARD_MODE,
+    OPT_PIPELINE_DEPTH
 };
 
 static const struct option long_opts[] = {
@@ -210,6 +233,12 @@ static const struct option long_opts[] = {
     {"verbose", no_argument, 0, 'v'},
     {"quiet", no_argument, 0, 'q'},
     {"json", no_argument, 0, OPT_JSON},
+    {"frames", required_argument, 0, OPT_FRAMES},
+    {"missing", required_argument, 0, OPT_MISSING},
+    {"skip-existing", no_argument, 0, OPT_SKIP_EXISTING},
+    {"shard", required_argument, 0, OPT_SHARD},
+    {"shard-mode", required_argument, 0, OPT_SHARD_MODE},
+    {"pipeline-depth", required_argument, 0, OPT_PIPELINE_DEPTH},
     {"help", no_argument, 0, 'h'},
     {"version", no_argument, 0, 'V'},
     {0, 0, 0, 0}};
@@ -242,6 +271,9 @@ static void print_verbose(const eaw_denoise_opts *o, const eaw_denoise_stats *st
 typedef struct cli {
     eaw_denoise_opts o;
     int verbose, quiet, json, list;
+    const char *frames; /* --frames, checked here, expanded by sequence.c */
+    int missing_skip, skip_existing, shard_given, shard_auto, shard_k, shard_n, shard_block;
+    int depth;
 } cli;
 
 /* Parses argv into *out (a function of its own so that tests/fuzz can drive it without main);
@@ -252,6 +284,10 @@ static int parse_args(int argc, char **argv, cli *out)
     eaw_denoise_opts_default(&o);
     int verbose = 0, quiet = 0, json = 0, list = 0;
     const char *output = NULL;
+    memset(out, 0, sizeof *out);
+    out->shard_n = 1;
+    out->depth = 3;
+    char err[1024];
 
     opterr = 0;
     optind = 0; /* glibc: 0 re-initialises getopt, so repeated calls parse afresh */
@@ -342,6 +378,50 @@ static int parse_args(int argc, char **argv, cli *out)
         case OPT_JSON:
             json = 1;
             break;
+        case OPT_FRAMES: {
+            /* Checked now for a usage error before anything runs; expanded again later. */
+            eaw_frames f;
+            eaw_result r = eaw_frames_parse(optarg, &f, err, sizeof err);
+            if (r != EAW_OK) {
+                fprintf(stderr, PROG ": %s; see '" PROG " --help'\n", err);
+                return EXIT_USAGE;
+            }
+            eaw_frames_free(&f);
+            out->frames = optarg;
+            break;
+        }
+        case OPT_MISSING:
+            if (strcmp(optarg, "error") == 0)
+                out->missing_skip = 0;
+            else if (strcmp(optarg, "skip") == 0)
+                out->missing_skip = 1;
+            else
+                return usage_error("--missing: '%s' is neither 'error' nor 'skip'%s", optarg, "");
+            break;
+        case OPT_SKIP_EXISTING:
+            out->skip_existing = 1;
+            break;
+        case OPT_SHARD:
+            out->shard_given = 1;
+            out->shard_auto = strcmp(optarg, "auto") == 0;
+            if (!out->shard_auto &&
+                eaw_shard_parse(optarg, &out->shard_k, &out->shard_n, err, sizeof err) != EAW_OK) {
+                fprintf(stderr, PROG ": %s; see '" PROG " --help'\n", err);
+                return EXIT_USAGE;
+            }
+            break;
+        case OPT_SHARD_MODE:
+            if (strcmp(optarg, "roundrobin") == 0 || strcmp(optarg, "round-robin") == 0)
+                out->shard_block = 0;
+            else if (strcmp(optarg, "block") == 0)
+                out->shard_block = 1;
+            else
+                return usage_error("--shard-mode: '%s' is neither 'roundrobin' nor 'block'%s",
+                                   optarg, "");
+            break;
+        case OPT_PIPELINE_DEPTH:
+            if (!parse_int("--pipeline-depth", optarg, 1, 8, &out->depth)) return EXIT_USAGE;
+            break;
         case 'h':
             usage(stdout);
             return EXIT_OK;
@@ -362,6 +442,16 @@ static int parse_args(int argc, char **argv, cli *out)
     if (list && output) return usage_error("--list writes nothing; drop -o %s%s", output, "");
     o.output = list ? NULL : output;
     if (list) o.list_out = stdout;
+    if (eaw_sequence_wanted(o.input, out->frames)) {
+        if (list)
+            return usage_error("--list takes one file, not the sequence '%s'; give one frame's "
+                               "file%s",
+                               o.input, "");
+    } else if (out->shard_given) {
+        return usage_error("--shard needs a sequence: a frame number in '%s' (####) or "
+                           "--frames%s",
+                           o.input, "");
+    }
     out->o = o;
     out->verbose = verbose;
     out->quiet = quiet;
@@ -371,13 +461,56 @@ static int parse_args(int argc, char **argv, cli *out)
 }
 
 #ifndef EAW_CLI_NO_MAIN
+static int run_sequence(const cli *a)
+{
+    eaw_seq_opts so;
+    eaw_seq_opts_default(&so);
+    so.frame = a->o;
+    so.frames = a->frames;
+    so.shard_k = a->shard_k;
+    so.shard_n = a->shard_n;
+    so.shard_auto = a->shard_auto;
+    so.shard_block = a->shard_block;
+    so.missing_skip = a->missing_skip;
+    so.skip_existing = a->skip_existing;
+    so.depth = a->depth;
+    so.json = a->json;
+    so.verbose = a->verbose;
+    so.quiet = a->quiet;
+    so.progress = isatty(STDERR_FILENO);
+    eaw_seq_summary sum;
+    char err[2048];
+    eaw_result r = eaw_sequence_run(&so, &sum, err, sizeof err);
+    if (r != EAW_OK) {
+        if (r == EAW_ERR_ARG) {
+            fprintf(stderr, PROG ": %s; see '" PROG " --help'\n", err);
+            return EXIT_USAGE;
+        }
+        fprintf(stderr, PROG ": %s\n", err[0] ? err : eaw_result_string(r));
+        return EXIT_FAILED;
+    }
+    if (sum.signal) return 128 + sum.signal;
+    return sum.failed || sum.abandoned ? EXIT_FAILED : EXIT_OK;
+}
+
 int main(int argc, char **argv)
 {
     cli a;
     int rc = parse_args(argc, argv, &a);
     if (rc >= 0) return rc;
+    if (eaw_sequence_wanted(a.o.input, a.frames)) return run_sequence(&a);
     eaw_denoise_opts o = a.o;
     int verbose = a.verbose, quiet = a.quiet, json = a.json, list = a.list;
+
+    if (!list && a.skip_existing && access(o.output, F_OK) == 0) {
+        struct stat sb;
+        if (stat(o.output, &sb) == 0 && S_ISREG(sb.st_mode)) {
+            if (!quiet) fprintf(stderr, PROG ": %s exists; skipped (--skip-existing)\n", o.output);
+            return EXIT_OK;
+        }
+    }
+    /* Leftovers of a killed run into this output go; a signal now leaves none of ours. */
+    if (!list) eaw_tmp_guard(o.output, quiet ? NULL : stderr);
 
     eaw_denoise_stats st;
     char err[2048];

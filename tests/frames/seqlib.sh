@@ -1,0 +1,47 @@
+# tests/frames/seqlib.sh: shared by the sequence and farm tests (sourced after tests/lib.sh).
+# mkseq DIR N [SIZE]: DIR/in_0001.exr ... DIR/in_000N.exr, distinct tiny frames: tracer frames
+# (eawtrace --frames) when the tracer works, else variants of the Blender 3.4 fixture made by
+# eawdenoise itself with a different level count per frame (so every frame differs).
+mkseq() {
+    _d=$1 _n=$2 _size=${3:-48x32}
+    mkdir -p "$_d"
+    if [ -x "$EAWTRACE" ] &&
+        "$EAWTRACE" --scene box --spp 2 --size "$_size" --frames "$_n" -q -o "$_d/in.exr" \
+            >/dev/null 2>&1 && [ -f "$_d/in_$(printf %04d "$_n").exr" ]; then
+        SEQ_SOURCE=eawtrace
+        return 0
+    fi
+    SEQ_SOURCE=blender-fixture
+    _i=1
+    while [ $_i -le "$_n" ]; do
+        "$EAWDENOISE" "$ROOT/tests/data/blender34_4spp.exr" -o "$_d/in_$(printf %04d $_i).exr" \
+            --levels $(( (_i - 1) % 6 + 1 )) --sigma-color $_i -q || return 1
+        _i=$((_i + 1))
+    done
+}
+
+# refs DIR N OUTDIR [options]: denoise each frame alone into OUTDIR/ref_NNNN.exr.
+refs() {
+    _d=$1 _n=$2 _o=$3; shift 3
+    mkdir -p "$_o"
+    _i=1
+    while [ $_i -le "$_n" ]; do
+        _f=$(printf %04d $_i)
+        "$EAWDENOISE" "$_d/in_$_f.exr" -o "$_o/ref_$_f.exr" -q "$@" || return 1
+        _i=$((_i + 1))
+    done
+}
+
+# same_as_refs OUTPATTERN_PREFIX REFDIR FRAMES...: each output byte-identical to its reference.
+same_as_refs() {
+    _p=$1 _r=$2; shift 2
+    for _i in "$@"; do
+        _f=$(printf %04d "$_i")
+        cmp -s "${_p}$_f.exr" "$_r/ref_$_f.exr" || { fail "frame $_i differs from denoising it alone (${_p}$_f.exr)"; continue; }
+    done
+}
+
+# no_temps DIR: no temporary of the atomic writer is left in DIR.
+no_temps() {
+    if ls -a "$1" | grep -q 'eawtmp'; then fail "temporaries left in $1: $(ls -a "$1" | grep eawtmp | tr '\n' ' ')"; fi
+}

@@ -1,0 +1,119 @@
+# test_kill.sh: kill -9 a sequence at random moments, several times, then rerun with
+# --skip-existing until done: the outputs are byte-identical to an uninterrupted run and no
+# partial or temporary file remains. Also SIGTERM/SIGINT (clean stop, exit 128+N, no temporary)
+# and the cleaning of leftovers by their writer's pid.
+. "$ROOT/tests/lib.sh"
+. "$ROOT/tests/frames/seqlib.sh"
+N=24
+mkseq in $N 96x64 || { echo "cannot make the input frames"; exit 1; }
+run_seq() { "$EAWDENOISE" 'in/in_####.exr' -o 'out/d_####.exr' --frames 1-$N --skip-existing -q; }
+
+# The uninterrupted run, and how long it takes.
+mkdir full
+t0=$(date +%s.%N)
+"$EAWDENOISE" 'in/in_####.exr' -o 'full/d_####.exr' --frames 1-$N -q ||
+    { echo "uninterrupted run failed"; exit 1; }
+T=$(echo "$(date +%s.%N) $t0" | awk '{print $1 - $2}')
+echo "uninterrupted: $T s for $N frames"
+
+# complete_only: every output present is byte-identical to the uninterrupted one.
+complete_only() {
+    for f in out/d_*.exr; do
+        [ -e "$f" ] || continue
+        cmp -s "$f" "full/$(basename "$f")" || fail "$1: partial or wrong output $f"
+    done
+}
+
+mkdir out
+SEED=${KILL_SEED:-$(od -An -N2 -tu2 /dev/urandom | tr -d ' ')}
+echo "kill seed $SEED"
+hits=0 round=0
+while [ $round -lt 6 ]; do
+    # A random moment within what is left of the run.
+    left=$((N - $(ls out | grep -c '^d_')))
+    [ $left -gt 0 ] || break
+    d=$(awk -v s=$SEED -v r=$round -v t="$T" -v f=$left -v n=$N \
+        'BEGIN { srand(s + r); printf "%.3f", rand() * t * f / n }')
+    "$EAWDENOISE" 'in/in_####.exr' -o 'out/d_####.exr' --frames 1-$N --skip-existing -q 2>/dev/null &
+    pid=$!
+    sleep "$d"
+    kill -9 $pid 2>/dev/null
+    wait $pid 2>/dev/null
+    done_now=$(ls out | grep -c '^d_')
+    [ "$done_now" -lt $N ] && hits=$((hits + 1))
+    complete_only "after kill $round at ${d}s"
+    echo "round $round: killed at ${d}s, $done_now done, $(ls -a out | grep -c eawtmp) temporaries"
+    round=$((round + 1))
+done
+[ $hits -ge 1 ] || fail "no kill landed while the run was going"
+tries=0
+until run_seq; do
+    tries=$((tries + 1))
+    [ $tries -lt 5 ] || { fail "the reruns do not finish"; break; }
+done
+for i in $(seq 1 $N); do
+    f=$(printf d_%04d.exr "$i")
+    cmp -s "out/$f" "full/$f" || fail "after the reruns, $f differs from the uninterrupted run"
+done
+no_temps out
+ok "killed $hits times; outputs identical after the reruns"
+
+# Leftovers: removed when their writer is gone and they are this run's frames; kept otherwise.
+sleep 30 & live=$!
+dead=4194400  # above Linux's pid_max (2^22): never a running process
+rm -f out/d_0002.exr out/d_0003.exr
+touch "out/.d_0002.exr.eawtmp-$dead-0" "out/.d_0003.exr.eawtmp-$live-1" \
+    "out/.d_0099.exr.eawtmp-$dead-2" "out/.other.exr.eawtmp-$dead-3"
+expect_exit 0 "$EAWDENOISE" 'in/in_####.exr' -o 'out/d_####.exr' --frames 2 --skip-existing &&
+    expect_msg "out/.d_0002.exr.eawtmp-$dead-0: removed the temporary of a run that was killed"
+[ -e "out/.d_0002.exr.eawtmp-$dead-0" ] && fail "a dead writer's temporary stayed"
+[ -e "out/.d_0003.exr.eawtmp-$live-1" ] || fail "a running writer's temporary was removed"
+[ -e "out/.d_0099.exr.eawtmp-$dead-2" ] || fail "another run's frame's temporary was removed"
+[ -e "out/.other.exr.eawtmp-$dead-3" ] || fail "another file's temporary was removed"
+kill $live 2>/dev/null; wait $live 2>/dev/null
+rm -f out/.d_0003.exr.eawtmp-* out/.d_0099.exr.eawtmp-* out/.other.exr.eawtmp-*
+# A single-file run cleans its own target's leftovers too.
+touch "out/.one.exr.eawtmp-$dead-0"
+expect_exit 0 "$EAWDENOISE" in/in_0001.exr -o out/one.exr && [ ! -e "out/.one.exr.eawtmp-$dead-0" ] ||
+    fail "single-file run kept its target's leftover"
+rm -f out/one.exr
+"$EAWDENOISE" 'in/in_####.exr' -o 'out/d_####.exr' --frames 1-$N --skip-existing -q
+no_temps out
+
+# SIGTERM and SIGINT mid-run: the run stops after the write in flight, exit 128+N, no
+# temporary, every output complete; a rerun with --skip-existing finishes the rest.
+for sig in TERM INT; do
+    rm -rf out; mkdir out
+    # Background jobs of sh ignore SIGINT; python resets it before exec.
+    $PY -c 'import os, signal, sys; signal.signal(signal.SIGINT, signal.SIG_DFL); os.execv(sys.argv[1], sys.argv[1:])' \
+        "$EAWDENOISE" 'in/in_####.exr' -o 'out/d_####.exr' --frames 1-$N --skip-existing 2>sig.err &
+    pid=$!
+    sleep "$(awk -v t="$T" 'BEGIN { printf "%.3f", t / 3 }')"
+    kill -$sig $pid
+    wait $pid; rc=$?
+    case $sig in TERM) want=143 ;; INT) want=130 ;; esac
+    if grep -q "stopped by SIG$sig" sig.err; then
+        [ $rc -eq $want ] || fail "SIG$sig: exit $rc, wanted $want"
+        ok "SIG$sig: stopped cleanly: $(grep 'frames:' sig.err)"
+    elif [ $rc -ne 0 ]; then
+        fail "SIG$sig: exit $rc without the summary: $(cat sig.err)"
+    fi
+    no_temps out
+    complete_only "after SIG$sig"
+    expect_exit 0 "$EAWDENOISE" 'in/in_####.exr' -o 'out/d_####.exr' --frames 1-$N --skip-existing
+    for i in $(seq 1 $N); do
+        f=$(printf d_%04d.exr "$i")
+        cmp -s "out/$f" "full/$f" || fail "SIG$sig then rerun: $f differs"
+    done
+done
+
+# Two signals: the second ends the run at once, and still leaves no temporary.
+rm -rf out; mkdir out
+"$EAWDENOISE" 'in/in_####.exr' -o 'out/d_####.exr' --frames 1-$N 2>/dev/null &
+pid=$!
+sleep "$(awk -v t="$T" 'BEGIN { printf "%.3f", t / 3 }')"
+kill -TERM $pid; kill -TERM $pid 2>/dev/null
+wait $pid
+no_temps out
+complete_only "after two SIGTERMs"
+finish
