@@ -33,6 +33,7 @@ static void usage(FILE *out)
           "      --channels SPEC      a pass (DiffDir, ViewLayer.Normal), or channel names\n"
           "                           separated by commas; REF=TEST pairs compare a pass or\n"
           "                           channel with a differently named counterpart\n"
+          "      --color PASS         the same as --channels PASS (as in eawdenoise)\n"
           "      --crop X,Y,W,H       only this region (pixel coordinates of the image)\n"
           "\n"
           "Metrics (all of them are always reported):\n"
@@ -410,7 +411,7 @@ static int load_image(image *im, const options *o, int side)
     if (r != EAW_OK) {
         const char *todo = r == EAW_ERR_LIMIT ? "raise --max-memory if the file is genuine"
                            : r == EAW_ERR_IO  ? "check the path and permissions"
-                                              : "is it an OpenEXR file?";
+                                              : "give an OpenEXR image";
         return trouble(im->path, err[0] ? err : eaw_result_string(r), todo);
     }
     r = select_channels(im->f, o, side, &im->sel, err, sizeof err);
@@ -737,6 +738,7 @@ enum {
 
 static const struct option LONGOPTS[] = {{"layer", required_argument, 0, OPT_LAYER},
                                          {"channels", required_argument, 0, OPT_CHANNELS},
+                                         {"color", required_argument, 0, OPT_CHANNELS},
                                          {"crop", required_argument, 0, OPT_CROP},
                                          {"peak", required_argument, 0, OPT_PEAK},
                                          {"ppd", required_argument, 0, OPT_PPD},
@@ -946,7 +948,10 @@ int main(int argc, char **argv)
     if (need_disp &&
         eaw_display_open(o.ocio, o.display, o.view, &disp, err, sizeof err) != EAW_OK) {
         const char *cfg = o.ocio ? o.ocio : getenv("OCIO");
-        return trouble(cfg && *cfg ? cfg : "display", err, NULL);
+        return trouble(cfg && *cfg ? cfg : "display", err,
+                       strstr(err, "OpenColorIO:")
+                           ? "check that --ocio or $OCIO names a readable config.ocio"
+                           : NULL);
     }
     const char *disp_desc = disp ? eaw_display_describe(disp) : "built-in linear to sRGB";
 
