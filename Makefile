@@ -44,11 +44,17 @@ TRACE_OBJ = $(TRACE_C:testdata-gen/%.c=$(BUILD)/obj/trace/%.o)
 BINS = $(BUILD)/eawdenoise $(if $(wildcard src/eawdiff.c),$(BUILD)/eawdiff) \
        $(if $(TRACE_C),$(BUILD)/eawtrace)
 LIBA = $(BUILD)/libeaw.a
+SONAME = libeaw.so.$(word 1,$(subst ., ,$(EAW_VERSION)))
+LIBSO = $(BUILD)/libeaw.so.$(EAW_VERSION)
+EAW_VERSION = $(shell sed -n 's/^\#define EAW_VERSION_STRING "\(.*\)"/\1/p' src/eaw.h)
+LIBDIR ?= $(PREFIX)/lib
+INCLUDEDIR ?= $(PREFIX)/include
+PKGCONFIGDIR ?= $(LIBDIR)/pkgconfig
 
 .PHONY: all deps deps-check deps-test deps-test-check test test-farm demo bench testdata install uninstall clean fuzz
 .DEFAULT_GOAL := all
 
-all: deps-check $(BINS)
+all: deps-check $(BINS) $(LIBSO)
 
 include mk/deps.mk
 -include mk/*.part.mk
@@ -77,6 +83,10 @@ $(LIBA): $(LIB_OBJ) $(CXX_OBJ)
 	rm -f $@
 	ar rcs $@ $^
 
+# The shared library for embedding: the same objects, with a soname.
+$(LIBSO): $(LIB_OBJ) $(CXX_OBJ)
+	$(CXX) -shared -Wl,-soname,$(SONAME) -o $@ $^ $(LDLIBS_BASE) $(LDLIBS_CXX) $(LDFLAGS)
+
 $(BUILD)/eawdenoise: $(BUILD)/obj/eawdenoise.o $(LIBA)
 	$(CXX) -o $@ $^ $(LDLIBS_BASE) $(LDLIBS_CXX) $(LDFLAGS)
 
@@ -95,15 +105,26 @@ demo: all
 	sh tests/demo.sh $(BUILD)
 
 install: all
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(MANDIR)/man1
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(LIBDIR) \
+	    $(DESTDIR)$(INCLUDEDIR) $(DESTDIR)$(PKGCONFIGDIR)
 	install -m 755 $(BINS) $(DESTDIR)$(PREFIX)/bin/
 	install -m 644 man/*.1 $(DESTDIR)$(MANDIR)/man1/
+	install -m 644 $(LIBA) $(DESTDIR)$(LIBDIR)/
+	install -m 755 $(LIBSO) $(DESTDIR)$(LIBDIR)/
+	ln -sf libeaw.so.$(EAW_VERSION) $(DESTDIR)$(LIBDIR)/$(SONAME)
+	ln -sf $(SONAME) $(DESTDIR)$(LIBDIR)/libeaw.so
+	install -m 644 src/eaw.h $(DESTDIR)$(INCLUDEDIR)/
+	sed -e 's|@PREFIX@|$(PREFIX)|; s|@LIBDIR@|$(LIBDIR)|; s|@INCLUDEDIR@|$(INCLUDEDIR)|' \
+	    -e 's|@VERSION@|$(EAW_VERSION)|' src/eaw.pc.in > $(DESTDIR)$(PKGCONFIGDIR)/eaw.pc
 
 uninstall:
 	rm -f $(DESTDIR)$(PREFIX)/bin/eawdenoise $(DESTDIR)$(PREFIX)/bin/eawdiff \
 	      $(DESTDIR)$(PREFIX)/bin/eawtrace
 	rm -f $(DESTDIR)$(MANDIR)/man1/eawdenoise.1 $(DESTDIR)$(MANDIR)/man1/eawdiff.1 \
 	      $(DESTDIR)$(MANDIR)/man1/eawtrace.1
+	rm -f $(DESTDIR)$(LIBDIR)/libeaw.a $(DESTDIR)$(LIBDIR)/libeaw.so \
+	      $(DESTDIR)$(LIBDIR)/$(SONAME) $(DESTDIR)$(LIBDIR)/libeaw.so.$(EAW_VERSION) \
+	      $(DESTDIR)$(INCLUDEDIR)/eaw.h $(DESTDIR)$(PKGCONFIGDIR)/eaw.pc
 
 clean:
 	rm -rf build build-san build-*

@@ -1,4 +1,23 @@
 /* eaw.h: public C API of libeaw, the edge-avoiding à-trous wavelet filter. */
+/*
+ * Embedding libeaw
+ *   Build:      cc app.c $(pkg-config --cflags --libs eaw)   (or --static with libeaw.a)
+ *   Images:     planar float32, one plane per channel, width*height values row-major with no
+ *               padding. The caller owns every plane it passes in and every output plane; the
+ *               library keeps no pointer after a call returns and allocates only scratch memory
+ *               that it frees before returning (about 7 planes of width*height floats in literal
+ *               mode).
+ *   Threads:    no global state is written after the first call; eaw_filter() may run on
+ *               different frames from several threads at once. Each call uses OpenMP internally
+ *               (params.threads, 0 = OpenMP's default); results are bit-identical for any
+ *               thread count.
+ *   Cost:       eaw_filter() is O(width * height * levels * 25) exp() evaluations; the fast
+ *               paths (EAW_ISA_SCALAR/AVX2/AVX512) do one exp per tap. eaw_params_default(),
+ *               eaw_result_string(), eaw_version() and eaw_isa_name() are constant time and
+ *               never fail.
+ *   Errors:     every call that can fail returns an eaw_result; nothing is printed, nothing
+ *               exits.
+ */
 #ifndef EAW_H
 #define EAW_H
 
