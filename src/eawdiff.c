@@ -12,117 +12,58 @@
 #include "aov.h"
 #include "eaw.h"
 #include "exrio.h"
-#include "json.h"
+#include "diffreport.h"
 #include "metrics.h"
 #include "preview.h"
 
 #define PROG "eawdiff"
-#define MAX_FAIL 32
+#define MAX_FAIL EAW_DIFF_MAX_FAIL
 #define MAXC EAW_METRICS_MAX_CHANNELS
 
 enum { EXIT_WITHIN = 0, EXIT_ABOVE = 1, EXIT_TROUBLE = 2 };
 
 static void usage(FILE *out)
 {
-    fputs("Usage: " PROG " [options] REFERENCE.exr TEST.exr...\n"
-          "Compare one or more test images with a reference: error metrics, an exit status for\n"
-          "scripts and CI, and pictures of where the error is.\n"
-          "\n"
-          "Channels (default: the colour the AOV detection finds, e.g. Combined RGB):\n"
-          "      --layer NAME         view layer to use when there are several\n"
-          "      --channels SPEC      a pass (DiffDir, ViewLayer.Normal), or channel names\n"
-          "                           separated by commas; REF=TEST pairs compare a pass or\n"
-          "                           channel with a differently named counterpart\n"
-          "      --color PASS         the same as --channels PASS (as in eawdenoise)\n"
-          "      --crop X,Y,W,H       only this region (pixel coordinates of the image)\n"
-          "\n"
-          "Metrics (all of them are always reported):\n"
-          "      --peak P             PSNR peak value (default 1): 10 log10(P^2 / MSE)\n"
-          "      --ppd N              FLIP pixels per degree (default 67.02)\n"
-          "      --no-ssim, --no-flip skip the costly spatial metrics\n"
-          "\n"
-          "Display transform (montage; SSIM and FLIP when any of these is given):\n"
-          "      --ocio CONFIG        OpenColorIO config (default $OCIO; none: built-in sRGB)\n"
-          "      --display NAME       OCIO display (default: the config's default)\n"
-          "      --view NAME          OCIO view, e.g. Filmic (default: the display's default)\n"
-          "\n"
-          "Output:\n"
-          "      --json, --csv        machine-readable report on stdout instead of the table\n"
-          "      --fail METRIC=VALUE  exit 1 when METRIC is worse than VALUE (repeatable):\n"
-          "                           above it for mse rmse mae max relmse mrse smape flip\n"
-          "                           nonfinite, below it for psnr ssim\n"
-          "      --diff-image FILE    false-colour PNG of the per-pixel error, with a scale\n"
-          "      --diff-max V         top of the error scale (default: the largest error)\n"
-          "      --montage FILE       PNG of reference | test | error, labelled\n"
-          "                           (with several tests: FILE gets .1, .2, ... before .png)\n"
-          "      --max-memory SIZE    refuse inputs needing more (e.g. 8G; default half of RAM)\n"
-          "  -h, --help               this help\n"
-          "  -V, --version            version\n"
-          "\n"
-          "Exit status: 0 within every threshold, 1 above one, 2 trouble (unreadable file,\n"
-          "sizes differ, channels missing, bad usage). See eawdiff(1).\n",
-          out);
+    fputs(
+        "Usage: " PROG " [options] REFERENCE.exr TEST.exr...\n"
+        "Compare one or more test images with a reference: error metrics, an exit status for\n"
+        "scripts and CI, and pictures of where the error is.\n"
+        "\n"
+        "Channels (default: the colour the AOV detection finds, e.g. Combined RGB):\n"
+        "      --layer NAME         view layer to use when there are several\n"
+        "      --channels SPEC      a pass (DiffDir, ViewLayer.Normal), or channel names\n"
+        "                           separated by commas; REF=TEST pairs compare a pass or\n"
+        "                           channel with a differently named counterpart\n"
+        "      --color PASS         the same as --channels PASS (as in eawdenoise)\n"
+        "      --crop X,Y,W,H       only this region (pixel coordinates of the image)\n"
+        "\n"
+        "Metrics (all of them are always reported):\n"
+        "      --peak P             PSNR peak value (default 1): 10 log10(P^2 / MSE)\n"
+        "      --ppd N              FLIP pixels per degree (default 67.02)\n"
+        "      --no-ssim, --no-flip skip the costly spatial metrics\n"
+        "\n"
+        "Display transform (montage; SSIM and FLIP when any of these is given):\n"
+        "      --ocio CONFIG        OpenColorIO config (default $OCIO; none: built-in sRGB)\n"
+        "      --display NAME       OCIO display (default: the config's default)\n"
+        "      --view NAME          OCIO view, e.g. Filmic (default: the display's default)\n"
+        "\n"
+        "Output:\n"
+        "      --json, --csv        machine-readable report on stdout instead of the table\n"
+        "      --fail METRIC=VALUE  exit 1 when METRIC is worse than VALUE (repeatable):\n"
+        "                           above it for mse rmse mae max relmse mrse smape flip\n"
+        "                           nonfinite, below it for psnr ssim\n"
+        "      --diff-image FILE    false-colour PNG of the per-pixel error, with a scale\n"
+        "      --diff-max V         top of the error scale (default: the largest error)\n"
+        "      --montage FILE       PNG of reference | test | error, labelled\n"
+        "                           (with several tests: FILE gets .1, .2, ... before .png)\n"
+        "      --max-memory SIZE    refuse inputs needing more (e.g. 8G; default half of RAM)\n"
+        "  -h, --help               this help\n"
+        "  -V, --version            version\n"
+        "\n"
+        "Exit status: 0 within every eaw_diff_threshold, 1 above one, 2 trouble (unreadable file,\n"
+        "sizes differ, channels missing, bad usage). See eawdiff(1).\n",
+        out);
 }
-
-/* ---- metric names, as --fail and the reports spell them */
-
-typedef enum metric_id {
-    M_MSE,
-    M_RMSE,
-    M_MAE,
-    M_MAX,
-    M_RELMSE,
-    M_MRSE,
-    M_SMAPE,
-    M_PSNR,
-    M_SSIM,
-    M_FLIP,
-    M_NONFINITE,
-    M_COUNT
-} metric_id;
-
-static const char *const METRIC_NAME[M_COUNT] = {
-    "mse", "rmse", "mae", "max", "relmse", "mrse", "smape", "psnr", "ssim", "flip", "nonfinite"};
-/* Higher is better for PSNR and SSIM: their thresholds are lower bounds. */
-static int higher_better(metric_id m)
-{
-    return m == M_PSNR || m == M_SSIM;
-}
-
-static double metric_value(const eaw_metrics *m, metric_id id)
-{
-    switch (id) {
-    case M_MSE:
-        return m->mse;
-    case M_RMSE:
-        return m->rmse;
-    case M_MAE:
-        return m->mae;
-    case M_MAX:
-        return m->max_abs;
-    case M_RELMSE:
-        return m->relmse;
-    case M_MRSE:
-        return m->mrse;
-    case M_SMAPE:
-        return m->smape;
-    case M_PSNR:
-        return m->psnr;
-    case M_SSIM:
-        return m->ssim;
-    case M_FLIP:
-        return m->flip;
-    case M_NONFINITE:
-        return (double)(m->pixels - m->used);
-    default:
-        return NAN;
-    }
-}
-
-typedef struct threshold {
-    metric_id id;
-    double value;
-} threshold;
 
 typedef struct options {
     const char *layer, *channels, *ocio, *display, *view;
@@ -132,7 +73,7 @@ typedef struct options {
     int json, csv, ssim, flip, display_metrics;
     double peak, ppd, diff_max;
     size_t max_memory;
-    threshold fail[MAX_FAIL];
+    eaw_diff_threshold fail[MAX_FAIL];
     int nfail;
 } options;
 
@@ -198,9 +139,7 @@ static int parse_fail(const char *s, options *o)
         return 0;
     }
     size_t n = (size_t)(eq - s);
-    int id = -1;
-    for (int i = 0; i < M_COUNT; i++)
-        if (strlen(METRIC_NAME[i]) == n && !strncasecmp(s, METRIC_NAME[i], n)) id = i;
+    int id = eaw_diff_metric_find(s, n);
     if (id < 0) {
         usage_error("--fail: unknown metric in '%s' (known: mse rmse mae max relmse mrse smape "
                     "psnr ssim flip nonfinite)",
@@ -213,7 +152,7 @@ static int parse_fail(const char *s, options *o)
     }
     double v;
     if (!parse_double("--fail", eq + 1, -INFINITY, &v)) return 0;
-    o->fail[o->nfail].id = (metric_id)id;
+    o->fail[o->nfail].id = (eaw_diff_metric)id;
     o->fail[o->nfail].value = v;
     o->nfail++;
     return 1;
@@ -438,6 +377,11 @@ static int load_image(image *im, const options *o, int side)
     return EXIT_WITHIN;
 }
 
+static const char *chan_name(const image *im, int c)
+{
+    return im->part->channels[im->sel.chan[c]].name;
+}
+
 /* ---- pictures */
 
 /* "err.png" -> "err.3.png" for the third of several tests. */
@@ -465,253 +409,6 @@ static int display_planes(const eaw_display *d, const image *im, const eaw_rect 
                    sizeof(float) * (size_t)rg->w);
     }
     return eaw_display_apply(d, (const float *const *)out, out, n, err, errlen) == EAW_OK;
-}
-
-/* ---- reports */
-
-typedef struct row {
-    const char *path;
-    eaw_metrics m;
-    int nchan;
-    char chan[MAXC][96]; /* the test's channel names (the file is closed after measuring) */
-    int above[MAX_FAIL];
-    int nabove;
-} row;
-
-static void fmt_num(char *buf, size_t len, double v)
-{
-    if (isnan(v))
-        snprintf(buf, len, "n/a");
-    else if (isinf(v))
-        snprintf(buf, len, v > 0 ? "inf" : "-inf");
-    else
-        snprintf(buf, len, "%.6g", v);
-}
-
-static void aggregate(const row *rows, int n, metric_id id, double *mean, double *max)
-{
-    double s = 0, mx = -INFINITY;
-    int cnt = 0;
-    for (int i = 0; i < n; i++) {
-        double v = metric_value(&rows[i].m, id);
-        if (isnan(v)) continue;
-        s += v, cnt++;
-        if (v > mx) mx = v;
-    }
-    *mean = cnt ? s / cnt : NAN;
-    *max = cnt ? mx : NAN;
-}
-
-static const char *chan_name(const image *im, int c)
-{
-    return im->part->channels[im->sel.chan[c]].name;
-}
-
-static const char *row_chan(const row *r, int c)
-{
-    return c >= 0 && c < r->nchan ? r->chan[c] : "?";
-}
-
-static void print_table(FILE *out, const image *ref, const row *rows, int n, const eaw_rect *rg,
-                        const int origin[2], const options *o, const char *disp_desc)
-{
-    fprintf(out, "reference  %s\nchannels   %s\nregion     %d,%d %dx%d\n", ref->path, ref->sel.desc,
-            rg->x + origin[0], rg->y + origin[1], rg->w, rg->h);
-    fprintf(out, "PSNR peak  %g\n", o->peak);
-    fprintf(out, "SSIM on    %s\n",
-            !o->ssim             ? "(off)"
-            : o->display_metrics ? disp_desc
-                                 : "linear values clamped to [0,1]");
-    fprintf(out, "FLIP on    %s, %.4g ppd\n\n",
-            !o->flip             ? "(off)"
-            : o->display_metrics ? disp_desc
-                                 : "built-in linear to sRGB",
-            o->ppd);
-    fprintf(out, "%-24s %11s %11s %11s %11s %-16s %11s %11s %11s %9s %9s %9s %s\n", "test", "MSE",
-            "RMSE", "MAE", "max_err", "at (x,y,chan)", "relMSE", "MRSE", "SMAPE", "PSNR", "SSIM",
-            "FLIP", "non-finite");
-    const metric_id cols[] = {M_MSE, M_RMSE, M_MAE, M_MAX};
-    const metric_id cols2[] = {M_RELMSE, M_MRSE, M_SMAPE, M_PSNR, M_SSIM, M_FLIP};
-    char b[64];
-    for (int i = 0; i < n; i++) {
-        const eaw_metrics *m = &rows[i].m;
-        const char *base = strrchr(rows[i].path, '/');
-        base = base ? base + 1 : rows[i].path;
-        fprintf(out, "%-24s", base);
-        for (size_t k = 0; k < 4; k++) {
-            fmt_num(b, sizeof b, metric_value(m, cols[k]));
-            fprintf(out, " %11s", b);
-        }
-        char at[64] = "-";
-        if (m->max_x >= 0) {
-            const char *cn = row_chan(&rows[i], m->max_c), *dot = strrchr(cn, '.');
-            snprintf(at, sizeof at, "(%d,%d,%s)", m->max_x + origin[0], m->max_y + origin[1],
-                     dot ? dot + 1 : cn);
-        }
-        fprintf(out, " %-16s", at);
-        for (size_t k = 0; k < 6; k++) {
-            fmt_num(b, sizeof b, metric_value(m, cols2[k]));
-            fprintf(out, k < 3 ? " %11s" : " %9s", b);
-        }
-        fprintf(out, " %lld ref, %lld test%s\n", m->nonfinite_ref, m->nonfinite_test,
-                rows[i].nabove ? "  ABOVE" : "");
-    }
-    if (n > 1) {
-        for (int a = 0; a < 2; a++) {
-            fprintf(out, "%-24s", a ? "(max)" : "(mean)");
-            for (size_t k = 0; k < 4; k++) {
-                double mean, max;
-                aggregate(rows, n, cols[k], &mean, &max);
-                fmt_num(b, sizeof b, a ? max : mean);
-                fprintf(out, " %11s", b);
-            }
-            fprintf(out, " %-16s", "");
-            for (size_t k = 0; k < 6; k++) {
-                double mean, max;
-                aggregate(rows, n, cols2[k], &mean, &max);
-                fmt_num(b, sizeof b, a ? max : mean);
-                fprintf(out, k < 3 ? " %11s" : " %9s", b);
-            }
-            double mean, max;
-            aggregate(rows, n, M_NONFINITE, &mean, &max);
-            fmt_num(b, sizeof b, a ? max : mean);
-            fprintf(out, " %s excluded\n", b);
-        }
-    }
-}
-
-static void json_metrics(FILE *out, const eaw_metrics *m)
-{
-    for (int k = 0; k < M_COUNT; k++) {
-        if (k == M_MAX || k == M_NONFINITE) continue;
-        fprintf(out, "\"%s\": ", METRIC_NAME[k]);
-        eaw_json_num(out, metric_value(m, (metric_id)k));
-        fprintf(out, ", ");
-    }
-}
-
-static void print_json(FILE *out, const image *ref, const row *rows, int n, const eaw_rect *rg,
-                       const int origin[2], const options *o, const char *disp_desc, int status)
-{
-    fprintf(out, "{\"tool\": \"eawdiff\", \"version\": ");
-    eaw_json_str(out, eaw_version());
-    fprintf(out, ",\n \"reference\": ");
-    eaw_json_str(out, ref->path);
-    fprintf(out, ",\n \"channels\": [");
-    for (int c = 0; c < ref->sel.nchan; c++) {
-        fprintf(out, c ? ", " : "");
-        eaw_json_str(out, chan_name(ref, c));
-    }
-    fprintf(out, "],\n \"region\": {\"x\": %d, \"y\": %d, \"w\": %d, \"h\": %d},\n",
-            rg->x + origin[0], rg->y + origin[1], rg->w, rg->h);
-    fprintf(out, " \"peak\": ");
-    eaw_json_num(out, o->peak);
-    fprintf(out, ", \"ppd\": ");
-    eaw_json_num(out, o->ppd);
-    fprintf(out, ", \"display\": ");
-    eaw_json_str(out, o->display_metrics ? disp_desc : NULL);
-    fprintf(out, ",\n \"tests\": [\n");
-    for (int i = 0; i < n; i++) {
-        const eaw_metrics *m = &rows[i].m;
-        fprintf(out, "  {\"file\": ");
-        eaw_json_str(out, rows[i].path);
-        fprintf(out, ", \"channels\": [");
-        for (int c = 0; c < rows[i].nchan; c++) {
-            fprintf(out, c ? ", " : "");
-            eaw_json_str(out, row_chan(&rows[i], c));
-        }
-        fprintf(out, "],\n   ");
-        json_metrics(out, m);
-        fprintf(out, "\n   \"max\": {\"value\": ");
-        eaw_json_num(out, m->max_abs);
-        if (m->max_x >= 0) {
-            fprintf(out, ", \"x\": %d, \"y\": %d, \"channel\": ", m->max_x + origin[0],
-                    m->max_y + origin[1]);
-            eaw_json_str(out, row_chan(&rows[i], m->max_c));
-        }
-        fprintf(out,
-                "},\n   \"pixels\": %lld, \"used\": %lld, \"nonfinite\": {\"reference_pixels\": "
-                "%lld, \"test_pixels\": %lld, \"test_nan\": %lld, \"test_inf\": %lld, "
-                "\"reference_nan\": %lld, \"reference_inf\": %lld},\n",
-                m->pixels, m->used, m->nonfinite_ref, m->nonfinite_test, m->nan_test, m->inf_test,
-                m->nan_ref, m->inf_ref);
-        fprintf(out, "   \"above\": [");
-        for (int k = 0; k < rows[i].nabove; k++) {
-            fprintf(out, k ? ", " : "");
-            eaw_json_str(out, METRIC_NAME[o->fail[rows[i].above[k]].id]);
-        }
-        fprintf(out, "]}%s\n", i + 1 < n ? "," : "");
-    }
-    fprintf(out, " ],\n \"aggregate\": {");
-    for (int a = 0; a < 2; a++) {
-        fprintf(out, "%s\"%s\": {", a ? ", " : "", a ? "max" : "mean");
-        for (int k = 0; k < M_COUNT; k++) {
-            double mean, max;
-            aggregate(rows, n, (metric_id)k, &mean, &max);
-            fprintf(out, "%s\"%s\": ", k ? ", " : "", METRIC_NAME[k]);
-            eaw_json_num(out, a ? max : mean);
-        }
-        fprintf(out, "}");
-    }
-    fprintf(out, "},\n \"thresholds\": [");
-    for (int k = 0; k < o->nfail; k++) {
-        fprintf(out, "%s{\"metric\": \"%s\", \"value\": ", k ? ", " : "",
-                METRIC_NAME[o->fail[k].id]);
-        eaw_json_num(out, o->fail[k].value);
-        fprintf(out, ", \"fails_when\": \"%s\"}", higher_better(o->fail[k].id) ? "below" : "above");
-    }
-    fprintf(out, "],\n \"status\": \"%s\"}\n", status ? "above" : "within");
-}
-
-static void csv_num(FILE *out, double v)
-{
-    if (isnan(v))
-        fprintf(out, ",");
-    else if (isinf(v))
-        fprintf(out, ",%s", v > 0 ? "inf" : "-inf");
-    else
-        fprintf(out, ",%.9g", v);
-}
-
-static void print_csv(FILE *out, const row *rows, int n, const int origin[2])
-{
-    fprintf(out, "file");
-    for (int k = 0; k < M_COUNT; k++)
-        fprintf(out, ",%s", METRIC_NAME[k]);
-    fprintf(out, ",max_x,max_y,max_channel,nonfinite_ref,nonfinite_test,above\n");
-    for (int i = 0; i < n; i++) {
-        const char *p = rows[i].path;
-        int quote = strpbrk(p, ",\"\n") != NULL;
-        if (quote) {
-            fputc('"', out);
-            for (; *p; p++) {
-                if (*p == '"') fputc('"', out);
-                fputc(*p, out);
-            }
-            fputc('"', out);
-        } else {
-            fputs(p, out);
-        }
-        for (int k = 0; k < M_COUNT; k++)
-            csv_num(out, metric_value(&rows[i].m, (metric_id)k));
-        if (rows[i].m.max_x >= 0)
-            fprintf(out, ",%d,%d,%s", rows[i].m.max_x + origin[0], rows[i].m.max_y + origin[1],
-                    row_chan(&rows[i], rows[i].m.max_c));
-        else
-            fprintf(out, ",,,");
-        fprintf(out, ",%lld,%lld,%d\n", rows[i].m.nonfinite_ref, rows[i].m.nonfinite_test,
-                rows[i].nabove > 0);
-    }
-    if (n > 1)
-        for (int a = 0; a < 2; a++) {
-            fprintf(out, "%s", a ? "(max)" : "(mean)");
-            for (int k = 0; k < M_COUNT; k++) {
-                double mean, max;
-                aggregate(rows, n, (metric_id)k, &mean, &max);
-                csv_num(out, a ? max : mean);
-            }
-            fprintf(out, ",,,,,,\n");
-        }
 }
 
 /* ---- main */
@@ -959,7 +656,7 @@ int main(int argc, char **argv)
     memset(&ref, 0, sizeof ref);
     ref.path = argv[first];
     image *timg = calloc((size_t)ntests, sizeof *timg);
-    row *rows = calloc((size_t)ntests, sizeof *rows);
+    eaw_diff_row *rows = calloc((size_t)ntests, sizeof *rows);
     float *dbuf = NULL;
     if (!timg || !rows) {
         rc = trouble(PROG, "out of memory", NULL);
@@ -1055,17 +752,17 @@ int main(int argc, char **argv)
             goto out;
         }
         for (int k = 0; k < o.nfail; k++) {
-            double v = metric_value(&rows[i].m, o.fail[k].id), th = o.fail[k].value;
-            /* NaN (nothing finite to measure) is never within a threshold. */
-            int bad = isnan(v) || (higher_better(o.fail[k].id) ? v < th : v > th);
+            double v = eaw_diff_value(&rows[i].m, o.fail[k].id), th = o.fail[k].value;
+            /* NaN (nothing finite to measure) is never within a eaw_diff_threshold. */
+            int bad = isnan(v) || (eaw_diff_higher_better(o.fail[k].id) ? v < th : v > th);
             if (bad) {
                 rows[i].above[rows[i].nabove++] = k;
                 status = EXIT_ABOVE;
                 char b[64];
-                fmt_num(b, sizeof b, v);
+                eaw_diff_fmt(b, sizeof b, v);
                 fprintf(stderr, PROG ": %s: %s = %s is %s the threshold %g\n", t->path,
-                        METRIC_NAME[o.fail[k].id], b,
-                        higher_better(o.fail[k].id) ? "below" : "above", th);
+                        EAW_DIFF_METRIC_NAME[o.fail[k].id], b,
+                        eaw_diff_higher_better(o.fail[k].id) ? "below" : "above", th);
             }
         }
         if ((o.diff_image || o.montage) && (rc = write_pictures(&o, disp, &ref, t, &rg, i, ntests)))
@@ -1077,12 +774,30 @@ int main(int argc, char **argv)
         eaw_exr_close(t->f);
         t->f = NULL;
     }
+    eaw_diff_report rep = {.reference = ref.path,
+                           .ref_desc = ref.sel.desc,
+                           .ref_nchan = ref.sel.nchan,
+                           .region = rg,
+                           .origin = {origin[0], origin[1]},
+                           .peak = o.peak,
+                           .ppd = o.ppd,
+                           .ssim = o.ssim,
+                           .flip = o.flip,
+                           .display_metrics = o.display_metrics,
+                           .display_desc = disp_desc,
+                           .fail = o.fail,
+                           .nfail = o.nfail,
+                           .rows = rows,
+                           .nrows = ntests,
+                           .status = status};
+    for (int c = 0; c < ref.sel.nchan; c++)
+        rep.ref_chan[c] = chan_name(&ref, c);
     if (o.json)
-        print_json(stdout, &ref, rows, ntests, &rg, origin, &o, disp_desc, status);
+        eaw_diff_print_json(stdout, &rep);
     else if (o.csv)
-        print_csv(stdout, rows, ntests, origin);
+        eaw_diff_print_csv(stdout, &rep);
     else
-        print_table(stdout, &ref, rows, ntests, &rg, origin, &o, disp_desc);
+        eaw_diff_print_table(stdout, &rep);
     if (fflush(stdout) || ferror(stdout)) {
         rc = trouble("stdout", "could not write the report", NULL);
         goto out;
