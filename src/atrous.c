@@ -1,5 +1,6 @@
 /* atrous.c: eaw_filter (argument checks, dispatch, report) and the literal reference loop. */
 #include "atrous_internal.h"
+#include "auto.h"
 
 #include <math.h>
 #include <omp.h>
@@ -216,21 +217,20 @@ eaw_result eaw_filter(const eaw_frame *frame, float *const out[3], const eaw_par
     if (n / (size_t)frame->width != (size_t)frame->height || n > SIZE_MAX / (6 * sizeof(double)))
         return EAW_ERR_ARG;
     if (out_aliases(frame, out, n)) return EAW_ERR_ARG;
-    if (params->mode != EAW_MODE_LITERAL)
-        return EAW_ERR_UNSUPPORTED; /* the auto mode is not implemented yet */
+    if (params->mode == EAW_MODE_AUTO) return eaw_auto_filter(frame, out, params, report);
+    if (params->mode != EAW_MODE_LITERAL) return EAW_ERR_ARG;
 
-    /* Step 1: only the reference loop exists; the fast kernels are being written. */
     eaw_isa isa = params->isa;
     switch (isa) {
     case EAW_ISA_AUTO:
-    case EAW_ISA_REFERENCE:
-        isa = EAW_ISA_REFERENCE;
+        isa = eaw_isa_detect();
         break;
+    case EAW_ISA_REFERENCE:
     case EAW_ISA_SCALAR:
     case EAW_ISA_AVX2:
     case EAW_ISA_AVX512:
         if (!eaw_isa_supported(isa)) return EAW_ERR_ISA;
-        return EAW_ERR_UNSUPPORTED;
+        break;
     default:
         return EAW_ERR_ARG;
     }
@@ -251,13 +251,29 @@ eaw_result eaw_filter(const eaw_frame *frame, float *const out[3], const eaw_par
     job.out = out;
 
     double t0 = now_seconds();
-    eaw_result r = eaw_atrous_reference(&job);
+    job.nonfinite_in = -1;
+    eaw_result r;
+    switch (isa) {
+    case EAW_ISA_SCALAR:
+        r = eaw_atrous_fast_run(&job, eaw_row_scalar);
+        break;
+    case EAW_ISA_AVX2:
+        r = eaw_atrous_fast_run(&job, eaw_row_avx2);
+        break;
+    case EAW_ISA_AVX512:
+        r = eaw_atrous_fast_run(&job, eaw_row_avx512);
+        break;
+    default:
+        r = eaw_atrous_reference(&job);
+        break;
+    }
     double t1 = now_seconds();
     if (r != EAW_OK) return r;
     if (report) {
         report->isa_used = isa;
         report->levels_run = job.levels;
-        report->nonfinite_in = count_nonfinite(job.color, n, job.threads);
+        report->nonfinite_in =
+            job.nonfinite_in >= 0 ? job.nonfinite_in : count_nonfinite(job.color, n, job.threads);
         report->seconds_filter = t1 - t0;
         report->sigma_color = params->sigma_color;
         report->sigma_normal = params->sigma_normal;

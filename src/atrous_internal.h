@@ -14,17 +14,45 @@ typedef struct eaw_job {
     int use_color;                      /* 0 when σ_c = INFINITY */
     double sigma_c, sigma_n, sigma_p;
     float *const *out;
+    long long nonfinite_in; /* set by a path that counts them while it runs; else -1 */
 } eaw_job;
 
 /* The literal reference loop (atrous.c). */
 eaw_result eaw_atrous_reference(const eaw_job *job);
 
-/* The fast algorithm, one entry per instruction set (atrous_fast.c, _avx2.c, _avx512.c). */
-eaw_result eaw_atrous_fast_scalar(const eaw_job *job);
-eaw_result eaw_atrous_fast_avx2(const eaw_job *job);
-eaw_result eaw_atrous_fast_avx512(const eaw_job *job);
+/* One level of the fast algorithm as its row kernels see it. */
+typedef struct eaw_level {
+    int w, h;
+    long long s;       /* step 2^i */
+    const float *c[3]; /* colour c_i (non-finite samples replaced by 0 when ok is set) */
+    const float *ok;   /* NULL, or per pixel 1 = colour finite, 0 = not (weight dropped) */
+    const float *n[3]; /* normal planes, NULL when the term is off */
+    const float *p[3]; /* position planes, NULL when the term is off */
+    float kc;          /* log2(e) / σ_c^2; 0 = colour term off */
+    float kn;          /* log2(e) / (s^2 σ_n^2) */
+    float kp;          /* log2(e) / σ_p^2 */
+    float *o[3];       /* c_{i+1} */
+} eaw_level;
 
-/* Whether this CPU can run isa (cpu.c); EAW_ISA_AUTO and REFERENCE/SCALAR always can. */
+/* Filters row y of one level into L->o; returns nonzero when an output is not finite. */
+typedef int (*eaw_row_fn)(const eaw_level *L, int y);
+int eaw_row_scalar(const eaw_level *L, int y); /* atrous_fast.c */
+int eaw_row_avx2(const eaw_level *L, int y);   /* atrous_avx2.c */
+int eaw_row_avx512(const eaw_level *L, int y); /* atrous_avx512.c */
+
+/* vexp2 of atrous_kernel.h over an array, with FTZ/DAZ as in the kernel (for the tests). */
+void eaw_exp2_scalar(const float *t, float *r, size_t n);
+void eaw_exp2_avx2(const float *t, float *r, size_t n);
+void eaw_exp2_avx512(const float *t, float *r, size_t n);
+
+/* MXCSR with FTZ and DAZ set for the calling thread (x86); returns the old value. */
+unsigned eaw_fp_enter(void);
+void eaw_fp_leave(unsigned old);
+
+/* The fast algorithm's level loop (atrous_fast.c), with the row kernel of one ISA. */
+eaw_result eaw_atrous_fast_run(eaw_job *job, eaw_row_fn row);
+
+/* Whether this CPU can run isa (cpu.c); AUTO, REFERENCE and SCALAR always can. */
 int eaw_isa_supported(eaw_isa isa);
 
 #endif

@@ -1,5 +1,34 @@
-/* cpu.c: run-time detection of the instruction sets the fast filter kernels can use. */
+/* cpu.c: run-time detection of the instruction sets the fast filter kernels can use, and
+ * their floating-point mode. */
 #include "atrous_internal.h"
+
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
+
+/* FTZ (bit 15) and DAZ (bit 6) of MXCSR: the fast kernels' weights below 2^-126 become 0
+ * instead of denormals, each of which would cost a microcode assist. */
+#define MXCSR_FTZ_DAZ 0x8040u
+
+unsigned eaw_fp_enter(void)
+{
+#if defined(__SSE__)
+    unsigned old = _mm_getcsr();
+    _mm_setcsr(old | MXCSR_FTZ_DAZ);
+    return old;
+#else
+    return 0;
+#endif
+}
+
+void eaw_fp_leave(unsigned old)
+{
+#if defined(__SSE__)
+    _mm_setcsr(old);
+#else
+    (void)old;
+#endif
+}
 
 int eaw_isa_supported(eaw_isa isa)
 {

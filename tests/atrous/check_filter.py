@@ -1,8 +1,9 @@
 # check_filter.py: compares eaw_filter (through driver) with an independent numpy evaluation of
 # the DESIGN "filter contract (literal mode)" and the documented non-finite rules.
-# usage: /usr/bin/python3 check_filter.py DRIVER ISA[,ISA...] [THREADS]
+# usage: /usr/bin/python3 check_filter.py DRIVER ISA[,ISA...] [THREADS [SAME]]
 # Exit 0 when every case is within 1e-5 x (finite input colour range) for every ISA that the
-# CPU supports, 1 otherwise.
+# CPU supports, 1 otherwise. SAME = ISA:THREADS,ISA:THREADS,...: those runs must also give
+# byte-identical output on every case; the largest difference between the listed ISAs is printed.
 import math
 import os
 import subprocess
@@ -135,13 +136,31 @@ def cases():
     out.append((make_case(rng, "nonfinite", 32, 29, nonfinite=True), 4, (0.7, 0.2, 1.0)))
     out.append((make_case(rng, "nonfinite-noaov", 17, 13, has_n=False, has_p=False,
                           nonfinite=True), 3, (0.7, 0.2, 1.0)))
+    # Wide enough that the fast kernels' unchecked interior runs at every level.
+    out.append((make_case(rng, "rand150x61", 150, 61), 5, (0.5, 0.2, 1.0)))
+    out.append((make_case(rng, "edges201x150", 201, 150, kind="structured"), 5, (0.2, 0.1, 1.0)))
+    out.append((make_case(rng, "hdr160x90", 160, 90, kind="hdr"), 4, (1.0, 0.3, 2.0)))
+    out.append((make_case(rng, "c-only130x40", 130, 40, has_n=False, has_p=False), 5,
+                (0.3, 0.1, 1.0)))
+    out.append((make_case(rng, "nonfinite131x70", 131, 70, nonfinite=True), 4, (0.7, 0.2, 1.0)))
     return out
+
+
+def run(driver, W, H, levels, sc, sn, sp, nrm, pos, isa, threads):
+    args = [driver, str(W), str(H), str(levels), repr(sc), repr(sn), repr(sp),
+            str(int(nrm is not None)), str(int(pos is not None)), isa, str(threads),
+            "in.raw", "out.raw"]
+    p = subprocess.run(args, capture_output=True, text=True)
+    out = open("out.raw", "rb").read() if p.returncode == 0 else None
+    return p, out
 
 
 def main():
     driver, isas = sys.argv[1], sys.argv[2].split(",")
     threads = sys.argv[3] if len(sys.argv) > 3 else "2"
+    same = [x.split(":") for x in sys.argv[4].split(",")] if len(sys.argv) > 4 else []
     fails = 0
+    worst = 0.0
     for (name, W, H, col, nrm, pos), levels, (sc, sn, sp) in cases():
         planes = [col] + [a for a in (nrm, pos) if a is not None]
         np.concatenate([a.reshape(-1) for a in planes]).astype("<f4").tofile("in.raw")
@@ -151,10 +170,7 @@ def main():
         rng_ = float(fin.max() - fin.min()) if fin.size else 1.0
         tol = 1e-5 * max(rng_, 1e-30)
         for isa in isas:
-            args = [driver, str(W), str(H), str(levels), repr(sc), repr(sn), repr(sp),
-                    str(int(nrm is not None)), str(int(pos is not None)), isa, threads,
-                    "in.raw", "out.raw"]
-            p = subprocess.run(args, capture_output=True, text=True)
+            p, _ = run(driver, W, H, levels, sc, sn, sp, nrm, pos, isa, threads)
             if p.returncode == EAW_ERR_ISA:
                 print(f"skip {name} {isa}: not supported by this CPU")
                 continue
@@ -174,6 +190,24 @@ def main():
                   f"nonfinite in {nf_got}/{nf_want}, non-finite out "
                   f"{int((~np.isfinite(got)).sum())}/{int((~np.isfinite(want)).sum())}")
             fails += not ok
+        outs = {}
+        for isa, t in same:
+            p, o = run(driver, W, H, levels, sc, sn, sp, nrm, pos, isa, t)
+            if p.returncode == EAW_ERR_ISA:
+                continue
+            if o is None:
+                print(f"FAIL {name} {isa}:{t}: driver exit {p.returncode}")
+                fails += 1
+                continue
+            outs[f"{isa}:{t}"] = o
+        if outs:
+            ref_key, ref = next(iter(outs.items()))
+            differ = [k for k, o in outs.items() if o != ref]
+            print(f"{'ok  ' if not differ else 'FAIL'} {name:16s} identical bytes: "
+                  f"{', '.join(outs)}" + (f"; differ from {ref_key}: {differ}" if differ else ""))
+            fails += bool(differ)
+        if len({k.split(':')[0] for k in outs}) < len(outs) or not outs:
+            pass
     os.remove("in.raw")
     print(f"{fails} failure(s)")
     return 1 if fails else 0

@@ -7,7 +7,7 @@
 #include <stdint.h>
 #include <string.h>
 
-static const eaw_isa isas[] = {EAW_ISA_REFERENCE};
+static const eaw_isa isas[] = {EAW_ISA_REFERENCE, EAW_ISA_SCALAR, EAW_ISA_AVX2, EAW_ISA_AVX512};
 #define NISA (int)(sizeof isas / sizeof isas[0])
 
 typedef struct img {
@@ -335,6 +335,16 @@ int main(void)
     CHECK(best == EAW_ISA_SCALAR || best == EAW_ISA_AVX2 || best == EAW_ISA_AVX512);
     for (int k = 0; k < NISA; k++) {
         eaw_isa isa = isas[k];
+        img m = img_new(4, 4);
+        eaw_result r = run(&m, params(isa, 1, 1, 1, 1), 0, 0, NULL);
+        img_free(&m);
+        if (r == EAW_ERR_ISA) {
+            CHECK(isa == EAW_ISA_AVX2 || isa == EAW_ISA_AVX512);
+            CHECK(isa > best);
+            printf("isa %s: not supported by this CPU, skipped\n", eaw_isa_name(isa));
+            continue;
+        }
+        CHECK(r == EAW_OK);
         printf("isa %s\n", eaw_isa_name(isa));
         test_constant(isa);
         test_convex(isa);

@@ -1,0 +1,19 @@
+/* atrous_avx2.c: the fast à-trous row kernel (atrous_kernel.h) compiled for AVX2 + FMA. */
+#include <immintrin.h>
+
+#define VW 8
+typedef __m256 vf;
+#define V_SET1(x) _mm256_set1_ps(x)
+#define V_LOAD(p) _mm256_loadu_ps(p)
+#define V_STORE(p, v) _mm256_storeu_ps((p), (v))
+#define V_FMA(a, b, c) _mm256_fmadd_ps((a), (b), (c))
+#define V_FNMA(a, b, c) _mm256_fnmadd_ps((a), (b), (c))
+#define V_MAX(a, c) _mm256_max_ps((a), (c)) /* returns c where a is NaN */
+#define V_ROUND(t) _mm256_round_ps((t), _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)
+/* p * 2^n through the exponent field: (n + 127) << 23 is 2^n, and 0.0 for n = -127. */
+#define V_SCALE(p, n)                                                                              \
+    ((p)*_mm256_castsi256_ps(                                                                      \
+        _mm256_slli_epi32(_mm256_add_epi32(_mm256_cvtps_epi32(n), _mm256_set1_epi32(127)), 23)))
+#define ROW_FN eaw_row_avx2
+#define EXP2_FN eaw_exp2_avx2
+#include "atrous_kernel.h"

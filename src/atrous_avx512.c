@@ -1,0 +1,18 @@
+/* atrous_avx512.c: the fast à-trous row kernel (atrous_kernel.h) compiled for AVX-512F. */
+#include <immintrin.h>
+
+#define VW 16
+typedef __m512 vf;
+#define V_SET1(x) _mm512_set1_ps(x)
+#define V_LOAD(p) _mm512_loadu_ps(p)
+#define V_STORE(p, v) _mm512_storeu_ps((p), (v))
+#define V_FMA(a, b, c) _mm512_fmadd_ps((a), (b), (c))
+#define V_FNMA(a, b, c) _mm512_fnmadd_ps((a), (b), (c))
+#define V_MAX(a, c) _mm512_max_ps((a), (c)) /* returns c where a is NaN */
+#define V_ROUND(t) _mm512_roundscale_ps((t), _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)
+/* p * 2^n; a result below 2^-126 is flushed to 0 under FTZ, exactly as the AVX2 kernel's
+ * exponent-field construction gives, so both kernels produce the same bits. */
+#define V_SCALE(p, n) _mm512_scalef_ps((p), (n))
+#define ROW_FN eaw_row_avx512
+#define EXP2_FN eaw_exp2_avx512
+#include "atrous_kernel.h"

@@ -1,0 +1,266 @@
+/* atrous_fast.c: the fast filter's level loop (buffers, row order, threads, non-finite repair)
+ * and its portable row kernel. */
+/*
+ * The algorithm (same result semantics as the reference loop in atrous.c):
+ * - planar rows; per tap one exponential: w = h w_c w_n w_p = 2^t with
+ *   t = log2 h - log2(e) (|dc|^2/σ_c^2 + |dn|^2/(s^2 σ_n^2) + |dp|^2/σ_p^2), evaluated by
+ *   vexp2 in atrous_kernel.h (range reduction to [-1/2, 1/2], degree-5 polynomial; relative
+ *   error <= 3e-7 against exp over [-87, 0], tested in tests/unit/test_atrous_fast.c);
+ * - the centre pixel's 9 values stay in registers over the 24 other taps; interior vectors
+ *   run without bounds checks, the border band and the row end with per-tap checks;
+ * - rows are visited in the order r, r+s, r+2s, ... for r = 0..s-1, so the five source rows
+ *   a row needs were mostly just used by the previous row of the same order (at s = 16 a
+ *   plain top-down order streams every source row from memory five times);
+ * - OpenMP splits that order into contiguous blocks; each output depends only on the level
+ *   before and a fixed tap order, so any thread count gives identical bits;
+ * - the kernel runs with FTZ/DAZ set (weights below 2^-126 become 0; a denormal product
+ *   would otherwise cost a microcode assist per operation), restored afterwards.
+ * ISAs: this file's kernel uses 4-lane GCC vectors without FMA (plain C, any target);
+ * atrous_avx2.c and atrous_avx512.c compile the same kernel with FMA. AVX2 and AVX-512 give
+ * identical bits; scalar differs from them by FMA rounding only (bound in the tests).
+ */
+#include "atrous_internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define VW 4
+typedef float vf __attribute__((vector_size(16)));
+typedef int vi __attribute__((vector_size(16)));
+#define V_SET1(x) ((vf){(x), (x), (x), (x)})
+#define V_FMA(a, b, c) ((a) * (b) + (c))
+#define V_FNMA(a, b, c) ((c) - (a) * (b))
+static inline vf v_load(const float *p)
+{
+    vf v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+static inline void v_store(float *p, vf v)
+{
+    memcpy(p, &v, sizeof v);
+}
+#define V_LOAD(p) v_load(p)
+#define V_STORE(p, v) v_store((p), (v))
+static inline vf v_max(vf a, vf c)
+{
+    vi m = a > c;
+    return (vf)(((vi)a & m) | ((vi)c & ~m));
+}
+#define V_MAX(a, c) v_max((a), (c))
+/* 1.5 * 2^23: adding it rounds to an integer (ties to even) for |t| < 2^22. */
+#define ROUND_MAGIC 12582912.0f
+#define V_ROUND(t) (((t) + V_SET1(ROUND_MAGIC)) - V_SET1(ROUND_MAGIC))
+static inline vf v_scale(vf p, vf n)
+{
+    /* bits(n + M) - bits(M) = n; (n + 127) << 23 is the float 2^n (0 for n = -127). */
+    vi e = ((vi)(n + V_SET1(ROUND_MAGIC)) - (vi)V_SET1(ROUND_MAGIC) + 127) << 23;
+    return p * (vf)e;
+}
+#define V_SCALE(p, n) v_scale((p), (n))
+#define ROW_FN eaw_row_scalar
+#define EXP2_FN eaw_exp2_scalar
+#include "atrous_kernel.h"
+
+static const float kb3f[5] = {1.0f / 16, 1.0f / 4, 3.0f / 8, 1.0f / 4, 1.0f / 16};
+
+static int finite3(const float *const *pl, size_t i)
+{
+    return isfinite(pl[0][i]) && isfinite(pl[1][i]) && isfinite(pl[2][i]);
+}
+
+static float clampk(double k)
+{
+    return k > 3.0e38 ? 3.0e38f : (float)k;
+}
+
+/* Per pixel: bit 0 = colour not finite at this level, bit 1 = an active guide not finite. */
+enum { BAD_COLOR = 1, BAD_GUIDE = 2 };
+
+/* The centres the kernel cannot do (DESIGN non-finite rules, see atrous.c): repair a
+ * non-finite colour from finite neighbours with h only, keep a centre with a bad guide.
+ * Returns nonzero when some output stays non-finite. */
+static int fixup(const eaw_level *L, const unsigned char *flags, const float *const src[3],
+                 int threads)
+{
+    const int w = L->w, h = L->h;
+    const long long s = L->s;
+    int bad = 0;
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(| : bad)
+    for (int y = 0; y < h; y++) {
+        for (int x = 0; x < w; x++) {
+            size_t p = (size_t)y * w + x;
+            if (!flags[p]) continue;
+            float out[3] = {src[0][p], src[1][p], src[2][p]};
+            if (flags[p] & BAD_COLOR) {
+                float sum[3] = {0, 0, 0}, sw = 0;
+                for (int j = 0; j < 5; j++) {
+                    long long qy = y + (j - 2) * s;
+                    if (qy < 0 || qy >= h) continue;
+                    for (int i = 0; i < 5; i++) {
+                        long long qx = x + (i - 2) * s;
+                        size_t q = (size_t)(qy * w + qx);
+                        if (qx < 0 || qx >= w || q == p || L->ok[q] == 0) continue;
+                        float hw = kb3f[i] * kb3f[j];
+                        sw += hw;
+                        for (int c = 0; c < 3; c++)
+                            sum[c] += hw * L->c[c][q];
+                    }
+                }
+                if (sw > 0)
+                    for (int c = 0; c < 3; c++)
+                        out[c] = sum[c] / sw;
+            }
+            for (int c = 0; c < 3; c++) {
+                L->o[c][p] = out[c];
+                bad |= !isfinite(out[c]);
+            }
+        }
+    }
+    return bad;
+}
+
+/* Marks non-finite colour (bit 0, recomputed) and fills the clean copy and ok plane. */
+static void mark_color(const float *const src[3], float *clean[3], float *ok, unsigned char *flags,
+                       size_t n, int threads)
+{
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (size_t i = 0; i < n; i++) {
+        int fin = isfinite(src[0][i]) && isfinite(src[1][i]) && isfinite(src[2][i]);
+        for (int c = 0; c < 3; c++)
+            clean[c][i] = fin ? src[c][i] : 0.0f;
+        ok[i] = fin ? 1.0f : 0.0f;
+        flags[i] = (unsigned char)((flags[i] & BAD_GUIDE) | (fin ? 0 : BAD_COLOR));
+    }
+}
+
+static int run_rows(const eaw_level *L, eaw_row_fn row, const int *order, int threads)
+{
+    int bad = 0;
+#pragma omp parallel num_threads(threads) reduction(| : bad)
+    {
+        unsigned csr = eaw_fp_enter();
+#pragma omp for schedule(static)
+        for (int k = 0; k < L->h; k++)
+            bad |= row(L, order[k]);
+        eaw_fp_leave(csr);
+    }
+    return bad;
+}
+
+eaw_result eaw_atrous_fast_run(eaw_job *job, eaw_row_fn row)
+{
+    const int w = job->width, h = job->height, T = job->threads;
+    const size_t n = (size_t)w * h;
+    float *tmp = malloc(3 * n * sizeof(float));
+    int *order = malloc((size_t)h * sizeof(int));
+    long long *rownf = malloc((size_t)h * sizeof(long long));
+    if (!tmp || !order || !rownf) {
+        free(tmp);
+        free(order);
+        free(rownf);
+        return EAW_ERR_NOMEM;
+    }
+
+    /* Non-finite input: colour samples counted (per row, summed in order), guides checked. */
+    int guide_bad = 0;
+#pragma omp parallel for num_threads(T) schedule(static) reduction(| : guide_bad)
+    for (int y = 0; y < h; y++) {
+        long long k = 0;
+        for (size_t i = (size_t)y * w; i < (size_t)(y + 1) * w; i++) {
+            k += !isfinite(job->color[0][i]) + !isfinite(job->color[1][i]) +
+                 !isfinite(job->color[2][i]);
+            if ((job->normal && !finite3(job->normal, i)) ||
+                (job->position && !finite3(job->position, i)))
+                guide_bad = 1;
+        }
+        rownf[y] = k;
+    }
+    long long nf = 0;
+    for (int y = 0; y < h; y++)
+        nf += rownf[y];
+    free(rownf);
+    job->nonfinite_in = nf;
+
+    unsigned char *flags = NULL;
+    float *clean = NULL; /* 3 clean colour planes + the ok plane, when colour has non-finite */
+    eaw_result r = EAW_OK;
+    if (guide_bad || nf) {
+        flags = calloc(n, 1);
+        if (!flags) {
+            r = EAW_ERR_NOMEM;
+            goto done;
+        }
+        if (guide_bad) {
+#pragma omp parallel for num_threads(T) schedule(static)
+            for (size_t i = 0; i < n; i++)
+                if ((job->normal && !finite3(job->normal, i)) ||
+                    (job->position && !finite3(job->position, i)))
+                    flags[i] = BAD_GUIDE;
+        }
+    }
+
+    const float *src[3] = {job->color[0], job->color[1], job->color[2]};
+    int color_bad = nf > 0;
+    const double log2e = 1.4426950408889634;
+    for (int i = 0; i < job->levels; i++) {
+        const long long s = 1LL << i;
+        float *dst[3];
+        for (int c = 0; c < 3; c++)
+            dst[c] = (job->levels - 1 - i) % 2 == 0 ? job->out[c] : tmp + c * n;
+        if (s >= w && s >= h) {
+            /* Every tap but the centre is outside: the level is the identity. */
+            for (int c = 0; c < 3; c++)
+                memcpy(dst[c], src[c], n * sizeof(float));
+        } else {
+            eaw_level L;
+            memset(&L, 0, sizeof L);
+            L.w = w;
+            L.h = h;
+            L.s = s;
+            L.kc = job->use_color ? clampk(log2e / (job->sigma_c * job->sigma_c)) : 0.0f;
+            L.kn = job->normal ? clampk(log2e / ((double)s * s * job->sigma_n * job->sigma_n)) : 0;
+            L.kp = job->position ? clampk(log2e / (job->sigma_p * job->sigma_p)) : 0.0f;
+            for (int c = 0; c < 3; c++) {
+                L.c[c] = src[c];
+                L.n[c] = job->normal ? job->normal[c] : NULL;
+                L.p[c] = job->position ? job->position[c] : NULL;
+                L.o[c] = dst[c];
+            }
+            if (color_bad && !flags) flags = calloc(n, 1);
+            if (color_bad && !clean) clean = malloc(4 * n * sizeof(float));
+            if (color_bad && (!flags || !clean)) {
+                r = EAW_ERR_NOMEM;
+                goto done;
+            }
+            if (color_bad) {
+                float *cl[3] = {clean, clean + n, clean + 2 * n};
+                mark_color(src, cl, clean + 3 * n, flags, n, T);
+                for (int c = 0; c < 3; c++)
+                    L.c[c] = cl[c];
+                L.ok = clean + 3 * n;
+            } else if (flags) {
+#pragma omp parallel for num_threads(T) schedule(static)
+                for (size_t k = 0; k < n; k++)
+                    flags[k] &= BAD_GUIDE;
+            }
+            /* Rows in the order r, r+s, r+2s, ...: see the top of this file. */
+            int k = 0;
+            for (long long r0 = 0; r0 < s && r0 < h; r0++)
+                for (long long y = r0; y < h; y += s)
+                    order[k++] = (int)y;
+            int out_bad = run_rows(&L, row, order, T);
+            if (flags) out_bad |= fixup(&L, flags, src, T);
+            color_bad = out_bad;
+        }
+        for (int c = 0; c < 3; c++)
+            src[c] = dst[c];
+    }
+done:
+    free(flags);
+    free(clean);
+    free(tmp);
+    free(order);
+    return r;
+}
