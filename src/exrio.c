@@ -577,30 +577,82 @@ static int header_str(stream *st, int64_t *off, int max, int *empty)
     return 0;
 }
 
-/* OpenEXR 3.1.5's C++ header reader allocates every attribute's declared size before it reads
- * the value (OpaqueAttribute::readValueFrom: 1.1 GB for a 305-byte fuzzed file that
- * OpenEXRCore opens; tests/fuzz). Walk the header(s) the way it will and refuse a declared size
- * that runs past the end of the file, so that it never allocates more than the file holds. */
+static int64_t header_i32(stream *st, int64_t off, int *ok)
+{
+    uint8_t b[4];
+    *ok = stream_read(NULL, st, b, 4, (uint64_t)off, NULL) == 4;
+    return *ok ? (int32_t)((uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16 |
+                           (uint32_t)b[3] << 24)
+               : 0;
+}
+
+/* Bytes OpenEXR 3.1's C++ reader takes for a value of a fixed-size type, whatever size the
+ * attribute declares (TypedAttribute::readValueFrom reads the type, not the declared size);
+ * 0 for the variable-size and unknown types. */
+static int imf_fixed_size(const char *type)
+{
+    static const struct {
+        const char *name;
+        int size;
+    } t[] = {{"box2i", 16},      {"box2f", 16},   {"chromaticities", 32},
+             {"compression", 1}, {"double", 8},   {"envmap", 1},
+             {"float", 4},       {"int", 4},      {"keycode", 28},
+             {"lineOrder", 1},   {"m33f", 36},    {"m33d", 72},
+             {"m44f", 64},       {"m44d", 128},   {"rational", 8},
+             {"tiledesc", 9},    {"timecode", 8}, {"v2i", 8},
+             {"v2f", 8},         {"v2d", 16},     {"v3i", 12},
+             {"v3f", 12},        {"v3d", 24},     {"deepImageState", 1}};
+    for (size_t i = 0; i < sizeof t / sizeof t[0]; i++)
+        if (strcmp(type, t[i].name) == 0) return t[i].size;
+    return 0;
+}
+
+/* OpenEXR 3.1.5's C++ header reader allocates what a header declares before it reads it: an
+ * unknown-type attribute's size (OpaqueAttribute::readValueFrom: 1.1 GB and 1.9 GB for fuzzed
+ * files of 305 and 1350 bytes that OpenEXRCore opens; tests/fuzz/corpus), a string's size, a
+ * preview's width*height*4. Walk the header(s) as it reads them (fixed-size types take their
+ * own size, a channel list runs to its empty name) and refuse any such amount that runs past
+ * the end of the file, so that it never allocates more than the file holds. */
 static int header_fits_file(stream *st)
 {
     uint8_t v[4];
     if (stream_read(NULL, st, v, 4, 4, NULL) != 4) return 0;
     int multipart = (v[1] & 0x10) != 0, longnames = (v[1] & 0x04) != 0;
-    int maxname = longnames ? 256 : 32;
+    int maxname = longnames ? 256 : 32, ok;
     int64_t off = 8;
     for (;;) {
         for (;;) {
             int empty = 0;
+            char type[256];
             if (!header_str(st, &off, maxname, &empty)) return 0;
             if (empty) break; /* end of this header */
+            int64_t toff = off;
             if (!header_str(st, &off, maxname, &empty) || empty) return 0;
-            uint8_t b[4];
-            if (stream_read(NULL, st, b, 4, (uint64_t)off, NULL) != 4) return 0;
-            int32_t size = (int32_t)((uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16 |
-                                     (uint32_t)b[3] << 24);
+            if (stream_read(NULL, st, type, (uint64_t)(off - toff), (uint64_t)toff, NULL) !=
+                off - toff)
+                return 0;
+            int64_t size = header_i32(st, off, &ok);
             off += 4;
-            if (size < 0 || size > st->size - off) return 0;
-            off += size;
+            if (!ok || size < 0 || size > st->size - off) return 0;
+            int fixed = imf_fixed_size(type);
+            if (fixed) {
+                off += fixed;
+            } else if (strcmp(type, "chlist") == 0) {
+                for (;;) { /* name, then pixel type, pLinear + 3 reserved, x and y sampling */
+                    if (!header_str(st, &off, maxname, &empty)) return 0;
+                    if (empty) break;
+                    off += 16;
+                }
+            } else if (strcmp(type, "preview") == 0) {
+                int64_t w = (uint32_t)header_i32(st, off, &ok), h;
+                if (!ok) return 0;
+                h = (uint32_t)header_i32(st, off + 4, &ok);
+                if (!ok || (w && h > (st->size - off) / 4 / w)) return 0;
+                off += 8 + 4 * w * h;
+            } else {
+                off += size; /* string, vectors, opaque: read as declared */
+            }
+            if (off > st->size) return 0;
         }
         if (!multipart) return 1;
         uint8_t c;
@@ -646,7 +698,7 @@ eaw_result eaw_exr_load(eaw_exr *f, int part, const char *const *names, int nnam
                         size_t errlen)
 {
     if (err && errlen) err[0] = '\0';
-    if (!f || !f->ctx || part < 0 || part >= f->nparts || (names && nnames < 0)) {
+    if (!f || part < 0 || part >= f->nparts || (names && nnames < 0)) {
         set_err(err, errlen, "invalid arguments to the EXR loader");
         return EAW_ERR_ARG;
     }
@@ -692,7 +744,11 @@ eaw_result eaw_exr_load(eaw_exr *f, int part, const char *const *names, int nnam
         }
         any = 1;
     }
-    if (res == EAW_OK && any) {
+    if (res == EAW_OK && any && !r) {
+        /* An in-memory image (imageio.c, ctx NULL) has every channel decoded already. */
+        set_err(err, errlen, "channel data missing in an image that has no file to decode");
+        res = EAW_ERR_ARG;
+    } else if (res == EAW_OK && any) {
         if (p->compression == EXR_COMPRESSION_DWAA || p->compression == EXR_COMPRESSION_DWAB)
             res = decode_part_imf(f, part, want, err, errlen);
         else
@@ -916,6 +972,12 @@ static eaw_result check_parts(const eaw_part *parts, int nparts, char *err, size
                 set_err(err, errlen, "part name '%s' appears twice", p->name);
                 return EAW_ERR_ARG;
             }
+        /* OpenEXR: displayWindow is shared by all parts of a file (the C++ library refuses
+         * files where they differ). */
+        if (memcmp(p->display_window, parts[0].display_window, sizeof p->display_window)) {
+            set_err(err, errlen, "parts of one file must share the display window");
+            return EAW_ERR_ARG;
+        }
     }
     return EAW_OK;
 }
@@ -1145,6 +1207,10 @@ eaw_result eaw_exr_write(const char *path, const eaw_part *parts, int nparts, co
                 rv = exr_attr_set_string(ctx, pi, at->name, at->s ? at->s : "");
             } else if (at->kind == 2) {
                 rv = exr_attr_set_float(ctx, pi, at->name, at->f);
+            } else if (at->kind == 3) {
+                exr_attr_chromaticities_t c;
+                memcpy(&c, at->m, sizeof c);
+                rv = exr_attr_set_chromaticities(ctx, pi, at->name, &c);
             } else {
                 rv = EXR_ERR_INVALID_ARGUMENT;
             }
@@ -1214,7 +1280,32 @@ eaw_result eaw_exr_get_attr(const eaw_exr *f, int part, const char *name, eaw_at
         out->kind = 2;
         out->f = a->f;
         return EAW_OK;
+    case EXR_ATTR_CHROMATICITIES:
+        out->kind = 3;
+        memcpy(out->m, a->chromaticities, 8 * sizeof(float));
+        return EAW_OK;
     default:
         return EAW_ERR_UNSUPPORTED;
     }
+}
+
+int eaw_exr_is_temp_name(const char *name)
+{
+    /* ".<basename>.eawtmp-<pid>-<n>", as eaw_exr_write names its temporaries */
+    const char *b = name ? strrchr(name, '/') : NULL;
+    b = b ? b + 1 : name;
+    if (!b || b[0] != '.') return 0;
+    const char *t = strstr(b + 1, ".eawtmp-");
+    if (!t || t == b + 1) return 0;
+    t += 8;
+    int digits = 0, dash = 0;
+    for (; *t; t++) {
+        if (*t >= '0' && *t <= '9')
+            digits++;
+        else if (*t == '-' && digits && !dash)
+            dash = 1, digits = 0;
+        else
+            return 0;
+    }
+    return dash && digits > 0;
 }

@@ -69,7 +69,7 @@ void eaw_write_options_default(eaw_write_options *o);
 /* Extra attributes a writer may add (used by eawtrace): a 4x4 row-major matrix, or a string. */
 typedef struct eaw_attr {
     const char *name;
-    int kind; /* 0 = m44f, 1 = string, 2 = float */
+    int kind; /* 0 = m44f, 1 = string, 2 = float, 3 = chromaticities (m[0..7]: rx ry gx gy bx by wx wy) */
     float m[16];
     const char *s;
     float f;
@@ -87,9 +87,13 @@ eaw_result eaw_exr_write(const char *path, const eaw_part *parts, int nparts, co
                          char *err, size_t errlen);
 
 /* Reads a header attribute of an open file's part into out (kind 0 = m44f, 1 = string,
- * 2 = float; out->name = name; out->s stays valid until eaw_exr_close). EAW_ERR_CHANNELS if
+ * 2 = float, 3 = chromaticities; out->name = name; out->s stays valid until eaw_exr_close). EAW_ERR_CHANNELS if
  * there is no such attribute, EAW_ERR_UNSUPPORTED if it has another type. */
 eaw_result eaw_exr_get_attr(const eaw_exr *f, int part, const char *name, eaw_attr *out);
+
+/* 1 if name (a path or a base name) is one of eaw_exr_write's temporaries,
+ * ".<basename>.eawtmp-<pid>-<n>": what a run killed mid-write leaves behind. */
+int eaw_exr_is_temp_name(const char *name);
 
 /* Helpers to build parts for writing (tracer, tests). */
 eaw_result eaw_part_init(eaw_part *p, const char *name, int width, int height, int nchannels);

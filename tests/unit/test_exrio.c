@@ -51,6 +51,8 @@ static int bits_equal(float a, float b)
     return memcmp(&a, &b, sizeof a) == 0;
 }
 
+static void check_msg(const char *err, const char *must, const char *path);
+
 static const char *LONG = "ViewLayer.Denoising Albedo With A Long Pass Name.R"; /* > 31 chars */
 
 /* A part with an offset data window, one channel of each type, and a long name. */
@@ -222,6 +224,11 @@ static void test_multipart_and_partial_load(void)
     make_part(&parts[0], "beauty", 33, 17, 3, -2);
     make_part(&parts[1], "ViewLayer.aovs", 12, 40, 0, 0);
     char err[256];
+    parts[1].display_window[2] = 10;
+    CHECK(eaw_exr_write("mp.exr", parts, 2, NULL, NULL, NULL, 0, err, sizeof err) == EAW_ERR_ARG);
+    check_msg(err, "display window", NULL);
+    CHECK(access("mp.exr", F_OK) != 0);
+    parts[1].display_window[2] = parts[0].display_window[2];
     CHECK(eaw_exr_write("mp.exr", parts, 2, NULL, NULL, NULL, 0, err, sizeof err) == EAW_OK);
     eaw_exr *f = open_ok("mp.exr");
     if (f) {
@@ -546,9 +553,25 @@ static int count_temps(void)
     if (!d) return -1;
     struct dirent *e;
     while ((e = readdir(d)))
-        if (strstr(e->d_name, ".eawtmp-")) n++;
+        if (strstr(e->d_name, ".eawtmp-")) {
+            n++;
+            fprintf(stderr, "left behind: %s\n", e->d_name);
+        }
     closedir(d);
     return n;
+}
+
+static void test_temp_names(void)
+{
+    CHECK(eaw_exr_is_temp_name(".out.exr.eawtmp-123-0"));
+    CHECK(eaw_exr_is_temp_name("dir/sub/.frame_0001.exr.eawtmp-99999-17"));
+    CHECK(!eaw_exr_is_temp_name("out.exr"));
+    CHECK(!eaw_exr_is_temp_name(".out.exr"));
+    CHECK(!eaw_exr_is_temp_name(".out.exr.eawtmp-12"));
+    CHECK(!eaw_exr_is_temp_name(".out.exr.eawtmp-12-"));
+    CHECK(!eaw_exr_is_temp_name(".out.exr.eawtmp-1x-2"));
+    CHECK(!eaw_exr_is_temp_name("..eawtmp-1-2"));
+    CHECK(!eaw_exr_is_temp_name(NULL));
 }
 
 static void test_same_file(void)
@@ -676,5 +699,6 @@ int main(int argc, char **argv)
     test_same_file();
     test_atomic_failures();
     test_thread_invariance();
+    test_temp_names();
     CHECK_DONE();
 }
