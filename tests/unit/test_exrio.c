@@ -502,15 +502,19 @@ static void test_attributes(void)
     eaw_part p;
     make_part(&p, NULL, 16, 8, 2, 3);
     const char *longattr = "a.very.long.attribute.name.over.31.characters";
-    eaw_attr in[4] = {
+    eaw_attr in[5] = {
         {.name = "worldToCamera", .kind = 0},
         {.name = "owner", .kind = 1, .s = "eaw test"},
         {.name = "exposure", .kind = 2, .f = 1.5f},
         {.name = longattr, .kind = 1, .s = "kept"},
+        /* Rec.709 primaries, D65 white (ITU-R BT.709) */
+        {.name = "chromaticities",
+         .kind = 3,
+         .m = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f}},
     };
     for (int i = 0; i < 16; i++)
         in[0].m[i] = (float)i * 0.5f - 2.0f;
-    CHECK(eaw_exr_write("src.exr", &p, 1, NULL, NULL, in, 4, err, sizeof err) == EAW_OK);
+    CHECK(eaw_exr_write("src.exr", &p, 1, NULL, NULL, in, 5, err, sizeof err) == EAW_OK);
     eaw_exr *src = open_ok("src.exr");
     if (!src) return;
     eaw_attr a;
@@ -534,6 +538,8 @@ static void test_attributes(void)
         CHECK(eaw_exr_get_attr(f, 1, "owner", &a) == EAW_OK && strcmp(a.s, "eaw test") == 0);
         CHECK(eaw_exr_get_attr(f, 0, "exposure", &a) == EAW_OK && a.kind == 2 && a.f == 1.5f);
         CHECK(eaw_exr_get_attr(f, 1, longattr, &a) == EAW_OK && strcmp(a.s, "kept") == 0);
+        CHECK(eaw_exr_get_attr(f, 0, "chromaticities", &a) == EAW_OK && a.kind == 3 &&
+              memcmp(a.m, in[4].m, 8 * sizeof(float)) == 0);
         CHECK(eaw_exr_get_attr(f, 0, "nothere", &a) == EAW_ERR_CHANNELS);
         CHECK(eaw_exr_get_attr(f, 0, "dataWindow", &a) == EAW_ERR_UNSUPPORTED);
         CHECK(eaw_exr_load(f, 1, NULL, 0, err, sizeof err) == EAW_OK);
