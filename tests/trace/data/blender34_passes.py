@@ -1,3 +1,4 @@
+# blender34_passes.py: made blender34_passes.exr (Blender 3.4.1: blender -b --factory-startup -P this; writes /tmp/bl/out.exr).
 import bpy
 sc = bpy.context.scene
 # start from factory: cube at origin, camera, light
