@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "exrio.h"
 #include "tmpfiles.h"
 
 static void touch(const char *dir, const char *name)
@@ -45,6 +46,10 @@ int main(void)
     CHECK(eaw_tmp_parse(".a.eawtmp-1-2.eawtmp-3-4", t, sizeof t, &pid) && pid == 3 &&
           strcmp(t, "a.eawtmp-1-2") == 0);
     CHECK(!eaw_tmp_parse("f_0001.exr.eawtmp-1234-0", t, sizeof t, &pid)); /* no leading dot */
+    /* The same verdicts as the writer's own recogniser (exrio.c), which owns the naming. */
+    CHECK(eaw_exr_is_temp_name(".f_0001.exr.eawtmp-1234-0"));
+    CHECK(eaw_exr_is_temp_name("dir/.f_0001.exr.eawtmp-1234-0"));
+    CHECK(!eaw_exr_is_temp_name("f_0001.exr.eawtmp-1234-0"));
     CHECK(!eaw_tmp_parse(".f.exr.eawtmp-12x-0", t, sizeof t, &pid));
     CHECK(!eaw_tmp_parse(".f.exr.eawtmp-12-", t, sizeof t, &pid));
     CHECK(!eaw_tmp_parse(".f.exr.eawtmp-12-3a", t, sizeof t, &pid));
