@@ -5,6 +5,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* Below this many pixels, waking the OpenMP team costs more than the work (small crops, tests). */
+#define PAR_MIN 65536
+
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
@@ -50,7 +53,7 @@ static void pointwise(const float *const *ref, const float *const *test, int nch
 {
     row_acc *rows = calloc((size_t)rg->h, sizeof *rows);
     if (!rows) return;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if ((long long)rg->w * rg->h >= PAR_MIN)
     for (int j = 0; j < rg->h; j++) {
         row_acc a;
         memset(&a, 0, sizeof a);
@@ -147,7 +150,7 @@ double eaw_ssim_plane(const float *ref, const float *test, const unsigned char *
     long long *rowcnt = calloc((size_t)oh, sizeof *rowcnt);
     int alloc_fail = !rowsum || !rowcnt;
     if (!alloc_fail) {
-#pragma omp parallel
+#pragma omp parallel if ((long long)rg.w * rg.h >= PAR_MIN)
         {
             /* Vertical sums of the five moments per column, then horizontal per window. */
             double *v = malloc(sizeof(double) * 5 * (size_t)rg.w);
@@ -265,7 +268,7 @@ static double hyab(const double a[3], const double b[3])
  * clamp-to-edge borders as in the reference code. */
 static void conv1d(const float *src, float *dst, int w, int h, const double *k, int r, int dir)
 {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if ((long long)w * h >= PAR_MIN)
     for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++) {
             double s = 0;
@@ -372,7 +375,7 @@ static int flip_kernels(flip_work *fw, double ppd)
 static void to_ycxcz(const float *const in[3], const unsigned char *valid, int width,
                      const eaw_rect *rg, float *out[3])
 {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if ((long long)rg->w * rg->h >= PAR_MIN)
     for (int j = 0; j < rg->h; j++)
         for (int i = 0; i < rg->w; i++) {
             size_t k = (size_t)(rg->y + j) * (size_t)width + (size_t)(rg->x + i);
@@ -464,7 +467,7 @@ eaw_result eaw_flip_ldr(const float *const ref[3], const float *const test[3],
     linrgb_to_hunt_lab((const double[3]){0, 0, 1}, blue);
     double cmax = pow(hyab(green, blue), qc), pccmax = pc * cmax;
     /* The colour error goes into tmp2 (fr/ft are no longer needed after this loop). */
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if ((long long)n >= PAR_MIN)
     for (size_t k = 0; k < n; k++) {
         double a[3], b[3];
         ycc_to_lab(fr[0], fr[1], fr[2], k, a);
@@ -507,7 +510,7 @@ void eaw_metrics_error_map(const float *const *ref, const float *const *test, in
 {
     eaw_rect rg = region ? *region : (eaw_rect){0, 0, width, height};
     if (!region_ok(&rg, width, height) || nchan < 1) return;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if ((long long)rg.w * rg.h >= PAR_MIN)
     for (int j = 0; j < rg.h; j++)
         for (int i = 0; i < rg.w; i++) {
             size_t k = (size_t)(rg.y + j) * (size_t)width + (size_t)(rg.x + i);
