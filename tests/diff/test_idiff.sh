@@ -75,4 +75,20 @@ assert o["channels"] == ["ViewLayer.DiffDir." + c for c in "RGB"]
 assert abs(o["rmse"] - cr.rms_error) <= 1e-6 * cr.rms_error
 assert abs(o["max"]["value"] - cr.maxerror) <= 1e-6 * cr.maxerror
 PYEOF
+# Tracer inputs against their references: rendered here small, and `make testdata`'s when present.
+if [ -x "$EAWTRACE" ]; then
+    "$EAWTRACE" -q --scene box --size 64x48 --spp 2 --seed 2 -o tr2.exr &&
+        "$EAWTRACE" -q --scene box --size 64x48 --spp 64 --seed 64 -o tr64.exr || fail "eawtrace"
+    CH=ViewLayer.Combined.R,ViewLayer.Combined.G,ViewLayer.Combined.B
+    for f in tr2 tr64; do oiiotool $f.exr --ch $CH --chnames R,G,B -o $f.rgb.exr; done
+    check_pair tr64.exr tr2.exr tr64.rgb.exr tr2.rgb.exr
+else
+    echo "no $EAWTRACE: tracer pair not rendered"
+fi
+for s in box atrium; do
+    r=$ROOT/testdata/${s}_ref.exr t=$ROOT/testdata/${s}_4spp.exr
+    [ -f "$r" ] && [ -f "$t" ] || continue
+    oiiotool "$r" --ch $CH --chnames R,G,B -o r.rgb.exr && oiiotool "$t" --ch $CH --chnames R,G,B -o t.rgb.exr
+    check_pair "$r" "$t" r.rgb.exr t.rgb.exr
+done
 finish
