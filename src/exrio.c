@@ -488,7 +488,10 @@ static eaw_result decode_part(reader *r, int pi, eaw_part *p, const unsigned cha
                     rv = exr_decoding_update(ctx, pi, &ci, &dec);
                 }
             }
-            if (rv == EXR_ERR_SUCCESS && (size_t)ci.width * (size_t)ci.height > chunk_px)
+            /* never trust a chunk to stay inside the planes and scratch buffers */
+            if (rv == EXR_ERR_SUCCESS &&
+                (ci.width < 1 || ci.height < 1 || (size_t)ci.width * (size_t)ci.height > chunk_px ||
+                 x0 + (size_t)ci.width > W || y0 + (size_t)ci.height > (size_t)p->height))
                 rv = EXR_ERR_CORRUPT_CHUNK;
             if (rv == EXR_ERR_SUCCESS) {
                 for (int c = 0; c < dec.channel_count && c < p->nchannels; c++) {
