@@ -12,7 +12,10 @@ Writes into DIR:
   layers.exr     Blender-style multilayer names: ViewLayer.Combined.RGBA and ViewLayer.DiffDir.RGB
   layers_test.exr the same layout, Combined = noisy, DiffDir = ref * 0.5 + 0.01
   dw.exr         noisy with a data window offset by (5,7) (same size, other origin)
+  dwref.exr      ref with that data window
   notexr.exr     not an EXR file
+  mp_ref.exr, mp_test.exr  two-part files, parts "rgba" and "diffuse" (R,G,B each); the test's
+                 rgba is ref + 0.125, its diffuse ref + 0.5
 """
 import sys
 
@@ -31,6 +34,20 @@ def write(path, pix, names, fmt="float", origin=(0, 0)):
     if not out or not out.open(path, spec):
         sys.exit("cannot write " + path + ": " + oiio.geterror())
     out.write_image(np.ascontiguousarray(pix, dtype=np.float32))
+    out.close()
+
+
+def write_parts(path, a, b):
+    s1 = oiio.ImageSpec(W, H, 3, "float")
+    s1.attribute("name", "rgba")
+    s2 = oiio.ImageSpec(W, H, 3, "float")
+    s2.attribute("name", "diffuse")
+    out = oiio.ImageOutput.create(path)
+    if not out.open(path, (s1, s2)):
+        sys.exit("cannot write " + path + ": " + oiio.geterror())
+    out.write_image(a)
+    out.open(path, s2, "AppendSubimage")
+    out.write_image(b)
     out.close()
 
 
@@ -61,6 +78,9 @@ def main():
     write(d + "/layers_test.exr",
           np.concatenate([noisy, alpha, ref * 0.5 + np.float32(0.01)], axis=2), names)
     write(d + "/dw.exr", noisy, "RGB", origin=(5, 7))
+    write(d + "/dwref.exr", ref, "RGB", origin=(5, 7))
+    write_parts(d + "/mp_ref.exr", ref, ref * 0.5)
+    write_parts(d + "/mp_test.exr", ref + np.float32(0.125), ref * 0.5 + np.float32(0.5))
     with open(d + "/notexr.exr", "wb") as f:
         f.write(b"this is not an OpenEXR file\n" * 4)
 

@@ -87,4 +87,33 @@ assert b["channels"] == ["ViewLayer.DiffDir." + x for x in "RGB"], b["channels"]
 assert abs(b["tests"][0]["mae"] - 0.01) < 1e-6 and abs(b["tests"][0]["max"]["value"] - 0.01) < 1e-6
 assert c["tests"][0]["channels"] == ["ViewLayer.DiffDir." + x for x in "RGB"]
 PYEOF
+# Coordinates are the image's: crop and max location include the data window origin (5,7),
+# with and without a display transform.
+for disp in "" "--display sRGB"; do
+    # shellcheck disable=SC2086
+    "$EAWDIFF" --json $disp --crop 20,14,6,5 dwref.exr dw.exr >dw.json || fail "dw $disp"
+    "$EAWDIFF" --json $disp --crop 15,7,10,5 ref.exr noisy.exr >cr.json || fail "crop $disp"
+    $PY - <<'PYEOF' && ok "coordinates ${disp:-linear}" || fail "coordinates ${disp:-linear}"
+import json
+d, c = json.load(open("dw.json")), json.load(open("cr.json"))
+assert d["region"] == {"x": 20, "y": 14, "w": 6, "h": 5}, d["region"]
+m = d["tests"][0]["max"]
+assert (m["x"], m["y"], m["channel"]) == (22, 16, "G"), m
+m = c["tests"][0]["max"]
+assert (m["x"], m["y"], m["channel"]) == (17, 9, "G"), m
+assert c["tests"][0]["pixels"] == 50
+PYEOF
+done
+# Multi-part: the first part with colour by default; PART.CHANNEL or a part as a pass
+for spec in "" "--channels diffuse" "--channels diffuse.R,diffuse.G,diffuse.B"; do
+    # shellcheck disable=SC2086
+    "$EAWDIFF" --csv --no-ssim --no-flip $spec mp_ref.exr mp_test.exr >mp.csv || fail "multi-part $spec"
+    want=0.125
+    [ -n "$spec" ] && want=0.5
+    $PY - $want <<'PYEOF' && ok "multi-part ${spec:-default}" || fail "multi-part ${spec:-default}"
+import csv, sys
+r = list(csv.DictReader(open("mp.csv")))[0]
+assert abs(float(r["rmse"]) - float(sys.argv[1])) < 1e-6 and abs(float(r["max"]) - float(sys.argv[1])) < 1e-6, r
+PYEOF
+done
 finish

@@ -44,6 +44,7 @@ check "half, clamped" clamp - ref.exr half.exr
 check "offset, clamped" clamp - ref.exr offset.exr
 check "crop 5,6,30,20" clamp 5,6,30,20 ref.exr noisy.exr --crop 5,6,30,20
 check "built-in sRGB display" srgb - ref.exr noisy.exr --display sRGB
+check "crop and built-in sRGB" srgb 5,6,30,20 ref.exr noisy.exr --crop 5,6,30,20 --display sRGB
 check "Blender fixtures" clamp - "$D/blender34_ref.exr" "$D/blender34_4spp.exr"
 check "Blender fixtures, sRGB" srgb - "$D/blender34_ref.exr" "$D/blender34_4spp.exr" --display sRGB
 check "Blender DiffDir pass" clamp - "$D/blender34_ref.exr" "$D/blender34_4spp.exr" --channels DiffDir
