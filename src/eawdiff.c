@@ -280,6 +280,10 @@ static eaw_result select_channels(const eaw_exr *f, const options *o, int side, 
     int n = 0;
     size_t dl = 0;
     for (char *item = strtok_r(spec, ",", &save); item; item = strtok_r(NULL, ",", &save)) {
+        while (*item == ' ')
+            item++;
+        for (char *e = item + strlen(item); e > item && e[-1] == ' ';)
+            *--e = 0;
         char *eq = strchr(item, '=');
         const char *name = item;
         if (eq) {
@@ -678,9 +682,9 @@ int main(int argc, char **argv)
             goto out;
         }
     }
-    if (o.display_metrics && ref.sel.nchan != 1 && ref.sel.nchan != 3) {
-        rc = trouble(ref.path, "a display transform needs 1 or 3 channels",
-                     "drop --display/--view/--ocio or select 3 channels");
+    if ((o.display_metrics || o.montage) && ref.sel.nchan != 1 && ref.sel.nchan != 3) {
+        rc = trouble(ref.path, "a display transform (and so the montage) needs 1 or 3 channels",
+                     "select 1 or 3 with --channels, or drop --display/--view/--ocio/--montage");
         goto out;
     }
     eaw_metrics_opts mo;
