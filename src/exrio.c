@@ -1,7 +1,7 @@
 /* exrio.c: OpenEXR reading and writing through OpenEXRCore (the only file that includes openexr.h).
  */
-#include "exrio.h"
 #include "exrio_imf.h"
+#include "exrio_internal.h"
 
 #include <openexr.h>
 
@@ -47,6 +47,13 @@ static void set_err(char *err, size_t errlen, const char *fmt, ...)
         if (*c == '\n' || *c == '\r') *c = ' ';
 }
 
+/* Sets the one-line reason and returns the result: for early refusals. */
+#define REFUSE(code, ...)                                                                          \
+    do {                                                                                           \
+        set_err(err, errlen, __VA_ARGS__);                                                         \
+        return code;                                                                               \
+    } while (0)
+
 /* The library's message made to fit ours: one line, lower-case start. */
 static const char *lib_msg(stream *st, exr_result_t rv)
 {
@@ -72,25 +79,40 @@ static void on_error(exr_const_context_t ctxt, exr_result_t code, const char *ms
     }
 }
 
+/* pread/pwrite until done, end of file or error; the first errno is kept for the message. */
+static int64_t xfer(stream *st, void *buf, uint64_t sz, uint64_t off, int wr)
+{
+    uint64_t done = 0;
+    while (done < sz) {
+        size_t n = (size_t)(sz - done);
+        off_t at = (off_t)(off + done);
+        ssize_t k = wr ? pwrite(st->fd, (uint8_t *)buf + done, n, at)
+                       : pread(st->fd, (uint8_t *)buf + done, n, at);
+        if (k < 0 && errno == EINTR) continue;
+        if (k < 0 || (k == 0 && wr)) {
+            if (!st->io_errno) st->io_errno = k < 0 ? errno : ENOSPC;
+            return -1;
+        }
+        if (k == 0) break;
+        done += (uint64_t)k;
+    }
+    return (int64_t)done;
+}
+
 static int64_t stream_read(exr_const_context_t ctxt, void *ud, void *buf, uint64_t sz, uint64_t off,
                            exr_stream_error_func_ptr_t ecb)
 {
-    stream *st = ud;
-    uint8_t *p = buf;
-    uint64_t done = 0;
     (void)ctxt;
     (void)ecb;
-    while (done < sz) {
-        ssize_t n = pread(st->fd, p + done, (size_t)(sz - done), (off_t)(off + done));
-        if (n < 0) {
-            if (errno == EINTR) continue;
-            if (!st->io_errno) st->io_errno = errno;
-            return -1;
-        }
-        if (n == 0) break;
-        done += (uint64_t)n;
-    }
-    return (int64_t)done;
+    return xfer(ud, buf, sz, off, 0);
+}
+
+static int64_t stream_write(exr_const_context_t ctxt, void *ud, const void *buf, uint64_t sz,
+                            uint64_t off, exr_stream_error_func_ptr_t ecb)
+{
+    (void)ctxt;
+    (void)ecb;
+    return xfer(ud, (void *)buf, sz, off, 1);
 }
 
 static int64_t stream_size(exr_const_context_t ctxt, void *ud)
@@ -99,28 +121,18 @@ static int64_t stream_size(exr_const_context_t ctxt, void *ud)
     return ((stream *)ud)->size;
 }
 
-static int64_t stream_write(exr_const_context_t ctxt, void *ud, const void *buf, uint64_t sz,
-                            uint64_t off, exr_stream_error_func_ptr_t ecb)
+/* An OpenEXRCore failure as our result and one-line reason: the stream's errno first. */
+static eaw_result lib_fail(stream *st, exr_result_t rv, int writing, const char *what, char *err,
+                           size_t errlen)
 {
-    stream *st = ud;
-    const uint8_t *p = buf;
-    uint64_t done = 0;
-    (void)ctxt;
-    (void)ecb;
-    while (done < sz) {
-        ssize_t n = pwrite(st->fd, p + done, (size_t)(sz - done), (off_t)(off + done));
-        if (n < 0) {
-            if (errno == EINTR) continue;
-            if (!st->io_errno) st->io_errno = errno;
-            return -1;
-        }
-        if (n == 0) {
-            if (!st->io_errno) st->io_errno = ENOSPC;
-            return -1;
-        }
-        done += (uint64_t)n;
-    }
-    return (int64_t)done;
+    if (st->io_errno)
+        REFUSE(EAW_ERR_IO, "cannot %s: %s", writing ? "write" : "read", strerror(st->io_errno));
+    if (rv == EXR_ERR_OUT_OF_MEMORY)
+        REFUSE(EAW_ERR_NOMEM, "out of memory %s", writing ? "writing" : "reading");
+    set_err(err, errlen, "%s: %s", what, lib_msg(st, rv));
+    if (!writing) return EAW_ERR_FORMAT;
+    return rv == EXR_ERR_INVALID_ARGUMENT || rv == EXR_ERR_ARGUMENT_OUT_OF_RANGE ? EAW_ERR_ARG
+                                                                                 : EAW_ERR_IO;
 }
 
 static exr_context_initializer_t initializer(stream *st)
@@ -156,18 +168,11 @@ static eaw_result check_part(exr_const_context_t ctx, stream *st, int i, int npa
 {
     exr_storage_t storage;
     exr_result_t rv = exr_get_storage(ctx, i, &storage);
-    if (rv != EXR_ERR_SUCCESS) {
-        set_err(err, errlen, "corrupt header: %s", lib_msg(st, rv));
-        return EAW_ERR_FORMAT;
-    }
-    if (storage == EXR_STORAGE_DEEP_SCANLINE || storage == EXR_STORAGE_DEEP_TILED) {
-        set_err(err, errlen, "part %d holds deep data, which is not supported", i);
-        return EAW_ERR_UNSUPPORTED;
-    }
-    if (storage != EXR_STORAGE_SCANLINE && storage != EXR_STORAGE_TILED) {
-        set_err(err, errlen, "part %d has an unknown storage type", i);
-        return EAW_ERR_FORMAT;
-    }
+    if (rv != EXR_ERR_SUCCESS) REFUSE(EAW_ERR_FORMAT, "corrupt header: %s", lib_msg(st, rv));
+    if (storage == EXR_STORAGE_DEEP_SCANLINE || storage == EXR_STORAGE_DEEP_TILED)
+        REFUSE(EAW_ERR_UNSUPPORTED, "part %d holds deep data, which is not supported", i);
+    if (storage != EXR_STORAGE_SCANLINE && storage != EXR_STORAGE_TILED)
+        REFUSE(EAW_ERR_FORMAT, "part %d has an unknown storage type", i);
     if (has_attr(ctx, i, "multiView")) {
         set_err(err, errlen,
                 "multi-view file (multiView attribute), which is not supported; split the views "
@@ -184,20 +189,14 @@ static eaw_result check_part(exr_const_context_t ctx, stream *st, int i, int npa
     exr_attr_box2i_t dw;
     const exr_attr_chlist_t *cl = NULL;
     if ((rv = exr_get_data_window(ctx, i, &dw)) != EXR_ERR_SUCCESS ||
-        (rv = exr_get_channels(ctx, i, &cl)) != EXR_ERR_SUCCESS || !cl) {
-        set_err(err, errlen, "corrupt header: %s", lib_msg(st, rv));
-        return EAW_ERR_FORMAT;
-    }
+        (rv = exr_get_channels(ctx, i, &cl)) != EXR_ERR_SUCCESS || !cl)
+        REFUSE(EAW_ERR_FORMAT, "corrupt header: %s", lib_msg(st, rv));
     *w = (int64_t)dw.max.x - dw.min.x + 1;
     *h = (int64_t)dw.max.y - dw.min.y + 1;
-    if (*w < 1 || *h < 1) {
-        set_err(err, errlen, "corrupt header: empty or inverted data window in part %d", i);
-        return EAW_ERR_FORMAT;
-    }
-    if (*w > INT_MAX || *h > INT_MAX) {
-        set_err(err, errlen, "data window %lldx%lld is too large", (long long)*w, (long long)*h);
-        return EAW_ERR_LIMIT;
-    }
+    if (*w < 1 || *h < 1)
+        REFUSE(EAW_ERR_FORMAT, "corrupt header: empty or inverted data window in part %d", i);
+    if (*w > INT_MAX || *h > INT_MAX)
+        REFUSE(EAW_ERR_LIMIT, "data window %lldx%lld is too large", (long long)*w, (long long)*h);
     for (int c = 0; c < cl->num_channels; c++) {
         const exr_attr_chlist_entry_t *e = &cl->entries[c];
         if (e->x_sampling != 1 || e->y_sampling != 1) {
@@ -207,11 +206,9 @@ static eaw_result check_part(exr_const_context_t ctx, stream *st, int i, int npa
             return EAW_ERR_UNSUPPORTED;
         }
         if (e->pixel_type != EXR_PIXEL_UINT && e->pixel_type != EXR_PIXEL_HALF &&
-            e->pixel_type != EXR_PIXEL_FLOAT) {
-            set_err(err, errlen, "corrupt header: channel '%s' has an unknown pixel type",
-                    e->name.str);
-            return EAW_ERR_FORMAT;
-        }
+            e->pixel_type != EXR_PIXEL_FLOAT)
+            REFUSE(EAW_ERR_FORMAT, "corrupt header: channel '%s' has an unknown pixel type",
+                   e->name.str);
     }
     *nch = cl->num_channels;
     return EAW_OK;
@@ -263,13 +260,16 @@ static eaw_result fill_part(exr_const_context_t ctx, int i, eaw_part *p)
 
 eaw_result eaw_exr_open(const char *path, size_t max_bytes, eaw_exr **out, char *err, size_t errlen)
 {
+#define FAIL(code, ...)                                                                            \
+    do {                                                                                           \
+        set_err(err, errlen, __VA_ARGS__);                                                         \
+        res = code;                                                                                \
+        goto fail;                                                                                 \
+    } while (0)
     if (err && errlen) err[0] = '\0';
     if (!out) return EAW_ERR_ARG;
     *out = NULL;
-    if (!path || !*path) {
-        set_err(err, errlen, "no file name given");
-        return EAW_ERR_ARG;
-    }
+    if (!path || !*path) REFUSE(EAW_ERR_ARG, "no file name given");
     reader *r = calloc(1, sizeof *r);
     eaw_exr *f = calloc(1, sizeof *f);
     if (!r || !f) {
@@ -279,79 +279,31 @@ eaw_result eaw_exr_open(const char *path, size_t max_bytes, eaw_exr **out, char 
         return EAW_ERR_NOMEM;
     }
     f->ctx = r;
-    r->st.fd = open(path, O_RDONLY | O_CLOEXEC);
     eaw_result res = EAW_OK;
     struct stat sb;
-    if (r->st.fd < 0) {
-        set_err(err, errlen, "cannot open: %s", strerror(errno));
-        free(r);
-        free(f);
-        return EAW_ERR_IO;
-    }
-    if (fstat(r->st.fd, &sb) != 0) {
-        set_err(err, errlen, "cannot open: %s", strerror(errno));
-        res = EAW_ERR_IO;
-        goto fail;
-    }
-    if (S_ISDIR(sb.st_mode)) {
-        set_err(err, errlen, "cannot read: %s", strerror(EISDIR));
-        res = EAW_ERR_IO;
-        goto fail;
-    }
-    if (!S_ISREG(sb.st_mode)) {
-        set_err(err, errlen, "cannot read: not a regular file");
-        res = EAW_ERR_IO;
-        goto fail;
-    }
+    if ((r->st.fd = open(path, O_RDONLY | O_CLOEXEC)) < 0 || fstat(r->st.fd, &sb) != 0)
+        FAIL(EAW_ERR_IO, "cannot open: %s", strerror(errno));
+    if (S_ISDIR(sb.st_mode)) FAIL(EAW_ERR_IO, "cannot read: %s", strerror(EISDIR));
+    if (!S_ISREG(sb.st_mode)) FAIL(EAW_ERR_IO, "cannot read: not a regular file");
     r->st.size = (int64_t)sb.st_size;
-    {
-        uint8_t magic[4];
-        int64_t n = stream_read(NULL, &r->st, magic, 4, 0, NULL);
-        if (n < 0) {
-            set_err(err, errlen, "cannot read: %s", strerror(r->st.io_errno));
-            res = EAW_ERR_IO;
-            goto fail;
-        }
-        uint32_t m = n == 4 ? (uint32_t)magic[0] | (uint32_t)magic[1] << 8 |
-                                  (uint32_t)magic[2] << 16 | (uint32_t)magic[3] << 24
-                            : 0;
-        if (m != EXR_MAGIC) {
-            set_err(err, errlen, "not an OpenEXR file (%s)",
-                    n < 4 ? "shorter than the magic number" : "bad magic number");
-            res = EAW_ERR_FORMAT;
-            goto fail;
-        }
-    }
-    f->path = dup_str(path);
-    if (!f->path) {
-        res = EAW_ERR_NOMEM;
-        set_err(err, errlen, "out of memory");
+    uint8_t mb[4];
+    int64_t n = xfer(&r->st, mb, 4, 0, 0);
+    if (n < 0) FAIL(EAW_ERR_IO, "cannot read: %s", strerror(r->st.io_errno));
+    if (n < 4 || ((uint32_t)mb[0] | (uint32_t)mb[1] << 8 | (uint32_t)mb[2] << 16 |
+                  (uint32_t)mb[3] << 24) != EXR_MAGIC)
+        FAIL(EAW_ERR_FORMAT, "not an OpenEXR file (%s)",
+             n < 4 ? "shorter than the magic number" : "bad magic number");
+    if (!(f->path = dup_str(path))) FAIL(EAW_ERR_NOMEM, "out of memory");
+    exr_context_initializer_t init = initializer(&r->st);
+    init.write_fn = NULL;
+    exr_result_t rv = exr_start_read(&r->ctx, path, &init);
+    if (rv != EXR_ERR_SUCCESS) {
+        res = lib_fail(&r->st, rv, 0, "corrupt or truncated header", err, errlen);
         goto fail;
-    }
-    {
-        exr_context_initializer_t init = initializer(&r->st);
-        init.write_fn = NULL;
-        exr_result_t rv = exr_start_read(&r->ctx, path, &init);
-        if (rv != EXR_ERR_SUCCESS) {
-            if (r->st.io_errno) {
-                set_err(err, errlen, "cannot read: %s", strerror(r->st.io_errno));
-                res = EAW_ERR_IO;
-            } else if (rv == EXR_ERR_OUT_OF_MEMORY) {
-                set_err(err, errlen, "out of memory reading the header");
-                res = EAW_ERR_NOMEM;
-            } else {
-                set_err(err, errlen, "corrupt or truncated header: %s", lib_msg(&r->st, rv));
-                res = EAW_ERR_FORMAT;
-            }
-            goto fail;
-        }
     }
     int nparts = 0;
-    if (exr_get_count(r->ctx, &nparts) != EXR_ERR_SUCCESS || nparts < 1) {
-        set_err(err, errlen, "corrupt header: no parts");
-        res = EAW_ERR_FORMAT;
-        goto fail;
-    }
+    if (exr_get_count(r->ctx, &nparts) != EXR_ERR_SUCCESS || nparts < 1)
+        FAIL(EAW_ERR_FORMAT, "corrupt header: no parts");
     /* First pass: validate and size everything before allocating any pixel-sized memory. */
     uint64_t total = 0;
     int64_t bw = 0, bh = 0;
@@ -367,46 +319,24 @@ eaw_result eaw_exr_open(const char *path, size_t max_bytes, eaw_exr **out, char 
             total = UINT64_MAX;
         if (w * h > bw * bh) bw = w, bh = h;
     }
-    if ((max_bytes && total > max_bytes) || total > (uint64_t)SIZE_MAX / 2) {
-        double gib = 1024.0 * 1024.0 * 1024.0;
-        if (max_bytes)
-            set_err(err, errlen,
-                    "data window %lldx%lld%s needs %.3g GiB, above --max-memory %.3g GiB",
-                    (long long)bw, (long long)bh, nparts > 1 ? " (largest part)" : "",
-                    (double)total / gib, (double)max_bytes / gib);
-        else
-            set_err(err, errlen, "data window %lldx%lld is too large", (long long)bw,
-                    (long long)bh);
-        res = EAW_ERR_LIMIT;
-        goto fail;
-    }
-    f->parts = calloc((size_t)nparts, sizeof *f->parts);
-    if (!f->parts) {
-        res = EAW_ERR_NOMEM;
-        set_err(err, errlen, "out of memory");
-        goto fail;
-    }
+    const double gib = 1024.0 * 1024.0 * 1024.0;
+    if (max_bytes && total > max_bytes)
+        FAIL(EAW_ERR_LIMIT, "data window %lldx%lld%s needs %.3g GiB, above --max-memory %.3g GiB",
+             (long long)bw, (long long)bh, nparts > 1 ? " (largest part)" : "", (double)total / gib,
+             (double)max_bytes / gib);
+    if (total > (uint64_t)SIZE_MAX / 2)
+        FAIL(EAW_ERR_LIMIT, "data window %lldx%lld is too large", (long long)bw, (long long)bh);
+    if (!(f->parts = calloc((size_t)nparts, sizeof *f->parts)))
+        FAIL(EAW_ERR_NOMEM, "out of memory");
     f->nparts = nparts;
-    for (int i = 0; i < nparts; i++) {
-        res = fill_part(r->ctx, i, &f->parts[i]);
-        if (res != EAW_OK) {
-            set_err(err, errlen, "out of memory");
-            goto fail;
-        }
-    }
+    for (int i = 0; i < nparts; i++)
+        if ((res = fill_part(r->ctx, i, &f->parts[i])) != EAW_OK) FAIL(res, "out of memory");
     *out = f;
     return EAW_OK;
+#undef FAIL
 fail:
     eaw_exr_close(f);
     return res;
-}
-
-int eaw_exr_find(const eaw_part *p, const char *name)
-{
-    if (!p || !name) return -1;
-    for (int i = 0; i < p->nchannels; i++)
-        if (p->channels[i].name && strcmp(p->channels[i].name, name) == 0) return i;
-    return -1;
 }
 
 /* Decodes the chunks of one part into the planes of the channels flagged in want.
@@ -428,18 +358,14 @@ static eaw_result decode_part(reader *r, int pi, eaw_part *p, const unsigned cha
     exr_result_t rv;
     if (tiled) {
         if ((rv = exr_get_tile_sizes(ctx, pi, 0, 0, &tw, &th)) != EXR_ERR_SUCCESS || tw < 1 ||
-            th < 1) {
-            set_err(err, errlen, "corrupt header: bad tile description");
-            return EAW_ERR_FORMAT;
-        }
+            th < 1)
+            REFUSE(EAW_ERR_FORMAT, "corrupt header: bad tile description");
         ntx = (int)(((int64_t)p->width + tw - 1) / tw);
         nty = (int)(((int64_t)p->height + th - 1) / th);
         nchunks = (long)ntx * nty;
     } else {
-        if (exr_get_scanlines_per_chunk(ctx, pi, &lpc) != EXR_ERR_SUCCESS || lpc < 1) {
-            set_err(err, errlen, "corrupt header: bad scanlines per chunk");
-            return EAW_ERR_FORMAT;
-        }
+        if (exr_get_scanlines_per_chunk(ctx, pi, &lpc) != EXR_ERR_SUCCESS || lpc < 1)
+            REFUSE(EAW_ERR_FORMAT, "corrupt header: bad scanlines per chunk");
         nchunks = (long)(((int64_t)p->height + lpc - 1) / lpc);
     }
     int special = p->nchannels == 3 || p->nchannels == 4;
@@ -537,17 +463,9 @@ static eaw_result decode_part(reader *r, int pi, eaw_part *p, const unsigned cha
 #pragma omp critical(eaw_exr_fail)
                 {
                     if (!failed) {
-                        if (r->st.io_errno) {
-                            set_err(err, errlen, "cannot read: %s", strerror(r->st.io_errno));
-                            res = EAW_ERR_IO;
-                        } else if (rv == EXR_ERR_OUT_OF_MEMORY) {
-                            set_err(err, errlen, "out of memory decoding");
-                            res = EAW_ERR_NOMEM;
-                        } else {
-                            set_err(err, errlen, "corrupt or truncated data in part %d: %s", pi,
-                                    lib_msg(&r->st, rv));
-                            res = EAW_ERR_FORMAT;
-                        }
+                        char what[64];
+                        snprintf(what, sizeof what, "corrupt or truncated data in part %d", pi);
+                        res = lib_fail(&r->st, rv, 0, what, err, errlen);
                     }
 #pragma omp atomic write
                     failed = 1;
@@ -565,105 +483,6 @@ static eaw_result decode_part(reader *r, int pi, eaw_part *p, const unsigned cha
     return res;
 }
 
-/* Reads the NUL-terminated string at *off (at most max bytes with the NUL); 0 if it does not fit.
- */
-static int header_str(stream *st, int64_t *off, int max, int *empty)
-{
-    char c[256];
-    int64_t n = stream_read(NULL, st, c, (uint64_t)max, (uint64_t)*off, NULL);
-    for (int64_t i = 0; i < n; i++)
-        if (!c[i]) {
-            *empty = i == 0;
-            *off += i + 1;
-            return 1;
-        }
-    return 0;
-}
-
-static int64_t header_i32(stream *st, int64_t off, int *ok)
-{
-    uint8_t b[4];
-    *ok = stream_read(NULL, st, b, 4, (uint64_t)off, NULL) == 4;
-    return *ok ? (int32_t)((uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16 |
-                           (uint32_t)b[3] << 24)
-               : 0;
-}
-
-/* Bytes OpenEXR 3.1's C++ reader takes for a value of a fixed-size type, whatever size the
- * attribute declares (TypedAttribute::readValueFrom reads the type, not the declared size);
- * 0 for the variable-size and unknown types. */
-static int imf_fixed_size(const char *type)
-{
-    static const struct {
-        const char *name;
-        int size;
-    } t[] = {{"box2i", 16},      {"box2f", 16},   {"chromaticities", 32},
-             {"compression", 1}, {"double", 8},   {"envmap", 1},
-             {"float", 4},       {"int", 4},      {"keycode", 28},
-             {"lineOrder", 1},   {"m33f", 36},    {"m33d", 72},
-             {"m44f", 64},       {"m44d", 128},   {"rational", 8},
-             {"tiledesc", 9},    {"timecode", 8}, {"v2i", 8},
-             {"v2f", 8},         {"v2d", 16},     {"v3i", 12},
-             {"v3f", 12},        {"v3d", 24},     {"deepImageState", 1}};
-    for (size_t i = 0; i < sizeof t / sizeof t[0]; i++)
-        if (strcmp(type, t[i].name) == 0) return t[i].size;
-    return 0;
-}
-
-/* OpenEXR 3.1.5's C++ header reader allocates what a header declares before it reads it: an
- * unknown-type attribute's size (OpaqueAttribute::readValueFrom: 1.1 GB and 1.9 GB for fuzzed
- * files of 305 and 1350 bytes that OpenEXRCore opens; tests/fuzz/corpus), a string's size, a
- * preview's width*height*4. Walk the header(s) as it reads them (fixed-size types take their
- * own size, a channel list runs to its empty name) and refuse any such amount that runs past
- * the end of the file, so that it never allocates more than the file holds. */
-static int header_fits_file(stream *st)
-{
-    uint8_t v[4];
-    if (stream_read(NULL, st, v, 4, 4, NULL) != 4) return 0;
-    int multipart = (v[1] & 0x10) != 0, longnames = (v[1] & 0x04) != 0;
-    int maxname = longnames ? 256 : 32, ok;
-    int64_t off = 8;
-    for (;;) {
-        for (;;) {
-            int empty = 0;
-            char type[256];
-            if (!header_str(st, &off, maxname, &empty)) return 0;
-            if (empty) break; /* end of this header */
-            int64_t toff = off;
-            if (!header_str(st, &off, maxname, &empty) || empty) return 0;
-            if (stream_read(NULL, st, type, (uint64_t)(off - toff), (uint64_t)toff, NULL) !=
-                off - toff)
-                return 0;
-            int64_t size = header_i32(st, off, &ok);
-            off += 4;
-            if (!ok || size < 0 || size > st->size - off) return 0;
-            int fixed = imf_fixed_size(type);
-            if (fixed) {
-                off += fixed;
-            } else if (strcmp(type, "chlist") == 0) {
-                for (;;) { /* name, then pixel type, pLinear + 3 reserved, x and y sampling */
-                    if (!header_str(st, &off, maxname, &empty)) return 0;
-                    if (empty) break;
-                    off += 16;
-                }
-            } else if (strcmp(type, "preview") == 0) {
-                int64_t w = (uint32_t)header_i32(st, off, &ok), h;
-                if (!ok) return 0;
-                h = (uint32_t)header_i32(st, off + 4, &ok);
-                if (!ok || (w && h > (st->size - off) / 4 / w)) return 0;
-                off += 8 + 4 * w * h;
-            } else {
-                off += size; /* string, vectors, opaque: read as declared */
-            }
-            if (off > st->size) return 0;
-        }
-        if (!multipart) return 1;
-        uint8_t c;
-        if (stream_read(NULL, st, &c, 1, (uint64_t)off, NULL) != 1) return 0;
-        if (!c) return 1; /* the empty header that ends a multi-part list */
-    }
-}
-
 /* OpenEXRCore 3.1 cannot decompress DWAA/DWAB ("not yet implemented in C"): such parts go
  * through the C++ library of the same OpenEXR release. */
 static eaw_result decode_part_imf(eaw_exr *f, int pi, const unsigned char *want, char *err,
@@ -675,7 +494,7 @@ static eaw_result decode_part_imf(eaw_exr *f, int pi, const unsigned char *want,
     int *is_uint = malloc(n * sizeof *is_uint);
     void **planes = malloc(n * sizeof *planes);
     eaw_result res = EAW_ERR_NOMEM;
-    if (!header_fits_file(&((reader *)f->ctx)->st)) {
+    if (!eaw_exr_header_fits_file(((reader *)f->ctx)->st.fd, ((reader *)f->ctx)->st.size)) {
         set_err(err, errlen, "corrupt header: an attribute runs past the end of the file");
         res = EAW_ERR_FORMAT;
     } else if (names && is_uint && planes) {
@@ -701,17 +520,12 @@ eaw_result eaw_exr_load(eaw_exr *f, int part, const char *const *names, int nnam
                         size_t errlen)
 {
     if (err && errlen) err[0] = '\0';
-    if (!f || part < 0 || part >= f->nparts || (names && nnames < 0)) {
-        set_err(err, errlen, "invalid arguments to the EXR loader");
-        return EAW_ERR_ARG;
-    }
+    if (!f || part < 0 || part >= f->nparts || (names && nnames < 0))
+        REFUSE(EAW_ERR_ARG, "invalid arguments to the EXR loader");
     reader *r = f->ctx;
     eaw_part *p = &f->parts[part];
     unsigned char *want = calloc((size_t)(p->nchannels ? p->nchannels : 1), 1);
-    if (!want) {
-        set_err(err, errlen, "out of memory");
-        return EAW_ERR_NOMEM;
-    }
+    if (!want) REFUSE(EAW_ERR_NOMEM, "out of memory");
     if (!names) {
         memset(want, 1, (size_t)p->nchannels);
     } else {
@@ -828,37 +642,34 @@ static int attr_not_copied(const char *name, int out_compression)
 static exr_result_t copy_attr(exr_context_t ctx, int pi, const exr_attribute_t *a)
 {
     const char *n = a->name;
+#define COPY(T, FN, V)                                                                             \
+    case T:                                                                                        \
+        return FN(ctx, pi, n, V)
     switch (a->type) {
-    case EXR_ATTR_BOX2I:
-        return exr_attr_set_box2i(ctx, pi, n, a->box2i);
-    case EXR_ATTR_BOX2F:
-        return exr_attr_set_box2f(ctx, pi, n, a->box2f);
-    case EXR_ATTR_CHROMATICITIES:
-        return exr_attr_set_chromaticities(ctx, pi, n, a->chromaticities);
-    case EXR_ATTR_DOUBLE:
-        return exr_attr_set_double(ctx, pi, n, a->d);
-    case EXR_ATTR_ENVMAP:
-        return exr_attr_set_envmap(ctx, pi, n, (exr_envmap_t)a->uc);
-    case EXR_ATTR_FLOAT:
-        return exr_attr_set_float(ctx, pi, n, a->f);
+        COPY(EXR_ATTR_BOX2I, exr_attr_set_box2i, a->box2i);
+        COPY(EXR_ATTR_BOX2F, exr_attr_set_box2f, a->box2f);
+        COPY(EXR_ATTR_CHROMATICITIES, exr_attr_set_chromaticities, a->chromaticities);
+        COPY(EXR_ATTR_DOUBLE, exr_attr_set_double, a->d);
+        COPY(EXR_ATTR_ENVMAP, exr_attr_set_envmap, (exr_envmap_t)a->uc);
+        COPY(EXR_ATTR_FLOAT, exr_attr_set_float, a->f);
+        COPY(EXR_ATTR_INT, exr_attr_set_int, a->i);
+        COPY(EXR_ATTR_KEYCODE, exr_attr_set_keycode, a->keycode);
+        COPY(EXR_ATTR_M33F, exr_attr_set_m33f, a->m33f);
+        COPY(EXR_ATTR_M33D, exr_attr_set_m33d, a->m33d);
+        COPY(EXR_ATTR_M44F, exr_attr_set_m44f, a->m44f);
+        COPY(EXR_ATTR_M44D, exr_attr_set_m44d, a->m44d);
+        COPY(EXR_ATTR_RATIONAL, exr_attr_set_rational, a->rational);
+        COPY(EXR_ATTR_STRING, exr_attr_set_string, a->string->str ? a->string->str : "");
+        COPY(EXR_ATTR_TIMECODE, exr_attr_set_timecode, a->timecode);
+        COPY(EXR_ATTR_V2I, exr_attr_set_v2i, a->v2i);
+        COPY(EXR_ATTR_V2F, exr_attr_set_v2f, a->v2f);
+        COPY(EXR_ATTR_V2D, exr_attr_set_v2d, a->v2d);
+        COPY(EXR_ATTR_V3I, exr_attr_set_v3i, a->v3i);
+        COPY(EXR_ATTR_V3F, exr_attr_set_v3f, a->v3f);
+        COPY(EXR_ATTR_V3D, exr_attr_set_v3d, a->v3d);
+#undef COPY
     case EXR_ATTR_FLOAT_VECTOR:
         return exr_attr_set_float_vector(ctx, pi, n, a->floatvector->length, a->floatvector->arr);
-    case EXR_ATTR_INT:
-        return exr_attr_set_int(ctx, pi, n, a->i);
-    case EXR_ATTR_KEYCODE:
-        return exr_attr_set_keycode(ctx, pi, n, a->keycode);
-    case EXR_ATTR_M33F:
-        return exr_attr_set_m33f(ctx, pi, n, a->m33f);
-    case EXR_ATTR_M33D:
-        return exr_attr_set_m33d(ctx, pi, n, a->m33d);
-    case EXR_ATTR_M44F:
-        return exr_attr_set_m44f(ctx, pi, n, a->m44f);
-    case EXR_ATTR_M44D:
-        return exr_attr_set_m44d(ctx, pi, n, a->m44d);
-    case EXR_ATTR_RATIONAL:
-        return exr_attr_set_rational(ctx, pi, n, a->rational);
-    case EXR_ATTR_STRING:
-        return exr_attr_set_string(ctx, pi, n, a->string->str ? a->string->str : "");
     case EXR_ATTR_STRING_VECTOR: {
         int32_t ns = a->stringvector->n_strings;
         const char **sv = malloc(sizeof(char *) * (size_t)(ns > 0 ? ns : 1));
@@ -869,20 +680,6 @@ static exr_result_t copy_attr(exr_context_t ctx, int pi, const exr_attribute_t *
         free(sv);
         return rv;
     }
-    case EXR_ATTR_TIMECODE:
-        return exr_attr_set_timecode(ctx, pi, n, a->timecode);
-    case EXR_ATTR_V2I:
-        return exr_attr_set_v2i(ctx, pi, n, a->v2i);
-    case EXR_ATTR_V2F:
-        return exr_attr_set_v2f(ctx, pi, n, a->v2f);
-    case EXR_ATTR_V2D:
-        return exr_attr_set_v2d(ctx, pi, n, a->v2d);
-    case EXR_ATTR_V3I:
-        return exr_attr_set_v3i(ctx, pi, n, a->v3i);
-    case EXR_ATTR_V3F:
-        return exr_attr_set_v3f(ctx, pi, n, a->v3f);
-    case EXR_ATTR_V3D:
-        return exr_attr_set_v3d(ctx, pi, n, a->v3d);
     case EXR_ATTR_OPAQUE:
         if (a->opaque && a->opaque->packed_data && a->opaque->size > 0)
             return exr_attr_set_user(ctx, pi, n, a->type_name, a->opaque->size,
@@ -912,77 +709,6 @@ static exr_result_t copy_attrs(exr_context_t ctx, int pi, exr_const_context_t sc
         if (rv != EXR_ERR_SUCCESS) return rv;
     }
     return EXR_ERR_SUCCESS;
-}
-
-static int same_file(const char *path, const eaw_exr *src)
-{
-    struct stat a, b;
-    if (stat(path, &a) != 0) return 0;
-    const reader *r = src->ctx;
-    if (r && r->st.fd >= 0 && fstat(r->st.fd, &b) == 0 && a.st_dev == b.st_dev &&
-        a.st_ino == b.st_ino)
-        return 1;
-    if (src->path && stat(src->path, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino)
-        return 1;
-    int same = 0;
-    char *ra = realpath(path, NULL), *rb = src->path ? realpath(src->path, NULL) : NULL;
-    if (ra && rb && strcmp(ra, rb) == 0) same = 1;
-    free(ra);
-    free(rb);
-    return same;
-}
-
-static eaw_result check_parts(const eaw_part *parts, int nparts, char *err, size_t errlen)
-{
-    if (!parts || nparts < 1) {
-        set_err(err, errlen, "nothing to write");
-        return EAW_ERR_ARG;
-    }
-    for (int i = 0; i < nparts; i++) {
-        const eaw_part *p = &parts[i];
-        const int *dw = p->data_window;
-        if (p->width < 1 || p->height < 1 || p->nchannels < 1 || !p->channels ||
-            (int64_t)dw[2] - dw[0] + 1 != p->width || (int64_t)dw[3] - dw[1] + 1 != p->height) {
-            set_err(err, errlen, "part %d: bad size, data window or channel count", i);
-            return EAW_ERR_ARG;
-        }
-        if (p->display_window[2] < p->display_window[0] ||
-            p->display_window[3] < p->display_window[1]) {
-            set_err(err, errlen, "part %d: bad display window", i);
-            return EAW_ERR_ARG;
-        }
-        for (int c = 0; c < p->nchannels; c++) {
-            const eaw_channel *ch = &p->channels[c];
-            if (!ch->name || !*ch->name || strlen(ch->name) > 255) {
-                set_err(err, errlen, "part %d: channel %d has no usable name", i, c);
-                return EAW_ERR_ARG;
-            }
-            if ((ch->type == EAW_PIXEL_UINT && !ch->udata) ||
-                (ch->type != EAW_PIXEL_UINT && !ch->data) ||
-                (ch->type != EAW_PIXEL_UINT && ch->type != EAW_PIXEL_HALF &&
-                 ch->type != EAW_PIXEL_FLOAT)) {
-                set_err(err, errlen, "channel '%s' has no data of its type", ch->name);
-                return EAW_ERR_ARG;
-            }
-            for (int d = 0; d < c; d++)
-                if (strcmp(p->channels[d].name, ch->name) == 0) {
-                    set_err(err, errlen, "channel '%s' appears twice", ch->name);
-                    return EAW_ERR_ARG;
-                }
-        }
-        for (int j = 0; j < i && nparts > 1; j++)
-            if (p->name && parts[j].name && strcmp(p->name, parts[j].name) == 0) {
-                set_err(err, errlen, "part name '%s' appears twice", p->name);
-                return EAW_ERR_ARG;
-            }
-        /* OpenEXR: displayWindow is shared by all parts of a file (the C++ library refuses
-         * files where they differ). */
-        if (memcmp(p->display_window, parts[0].display_window, sizeof p->display_window)) {
-            set_err(err, errlen, "parts of one file must share the display window");
-            return EAW_ERR_ARG;
-        }
-    }
-    return EAW_OK;
 }
 
 /* Chunks compress in parallel, each thread with its own pipeline, and are written in order:
@@ -1073,8 +799,6 @@ static exr_result_t encode_part(exr_context_t ctx, int pi, const eaw_part *p, in
     return first;
 }
 
-static unsigned long tmp_counter;
-
 eaw_result eaw_exr_write(const char *path, const eaw_part *parts, int nparts, const eaw_exr *src,
                          const eaw_write_options *opts, const eaw_attr *attrs, int nattrs,
                          char *err, size_t errlen)
@@ -1083,49 +807,27 @@ eaw_result eaw_exr_write(const char *path, const eaw_part *parts, int nparts, co
     eaw_write_options o;
     eaw_write_options_default(&o);
     if (opts) o = *opts;
-    if (!path || !*path) {
-        set_err(err, errlen, "no output file name given");
-        return EAW_ERR_ARG;
-    }
-    if (o.compression < 0 || o.compression >= EXR_COMPRESSION_LAST_TYPE) {
-        set_err(err, errlen, "unknown compression %d", o.compression);
-        return EAW_ERR_ARG;
-    }
-    if (nattrs < 0 || (nattrs > 0 && !attrs)) {
-        set_err(err, errlen, "invalid extra attributes");
-        return EAW_ERR_ARG;
-    }
+    if (!path || !*path) REFUSE(EAW_ERR_ARG, "no output file name given");
+    if (o.compression < 0 || o.compression >= EXR_COMPRESSION_LAST_TYPE)
+        REFUSE(EAW_ERR_ARG, "unknown compression %d", o.compression);
+    if (nattrs < 0 || (nattrs > 0 && !attrs)) REFUSE(EAW_ERR_ARG, "invalid extra attributes");
     if (o.compression == EXR_COMPRESSION_DWAA || o.compression == EXR_COMPRESSION_DWAB) {
         set_err(err, errlen, "%s compression cannot be written by OpenEXRCore 3.1; use zip or piz",
                 o.compression == EXR_COMPRESSION_DWAA ? "DWAA" : "DWAB");
         return EAW_ERR_UNSUPPORTED;
     }
-    eaw_result res = check_parts(parts, nparts, err, errlen);
+    eaw_result res = eaw_parts_check(parts, nparts, err, errlen);
     if (res != EAW_OK) return res;
-    if (src && same_file(path, src)) {
-        set_err(err, errlen, "output would overwrite the input");
-        return EAW_ERR_ARG;
-    }
+    if (src &&
+        eaw_exr_same_file(path, src->ctx ? ((const reader *)src->ctx)->st.fd : -1, src->path))
+        REFUSE(EAW_ERR_ARG, "output would overwrite the input");
     struct stat sb;
-    if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode)) {
-        set_err(err, errlen, "cannot write: %s", strerror(EISDIR));
-        return EAW_ERR_IO;
-    }
+    if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode))
+        REFUSE(EAW_ERR_IO, "cannot write: %s", strerror(EISDIR));
 
-    /* The temporary sits next to the target (rename is atomic only within a file system) and
-     * carries a recognisable name so that leftovers of a killed run can be cleaned. */
-    const char *slash = strrchr(path, '/');
-    size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
-    const char *base = slash ? slash + 1 : path;
-    size_t tlen = strlen(path) + 64;
-    char *tmp = malloc(tlen);
-    if (!tmp) {
-        set_err(err, errlen, "out of memory");
-        return EAW_ERR_NOMEM;
-    }
-    unsigned long n = __atomic_fetch_add(&tmp_counter, 1, __ATOMIC_RELAXED);
-    snprintf(tmp, tlen, "%.*s.%s.eawtmp-%ld-%lu", (int)dirlen, path, base, (long)getpid(), n);
-
+    /* A recognisable name, so that leftovers of a killed run can be cleaned. */
+    char *tmp = eaw_exr_temp_path(path);
+    if (!tmp) REFUSE(EAW_ERR_NOMEM, "out of memory");
     stream st = {.fd = -1};
     st.fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (st.fd < 0) {
@@ -1244,18 +946,7 @@ eaw_result eaw_exr_write(const char *path, const eaw_part *parts, int nparts, co
     }
     if (rv != EXR_ERR_SUCCESS) {
         unlink(tmp);
-        if (st.io_errno) {
-            set_err(err, errlen, "cannot write: %s", strerror(st.io_errno));
-            res = EAW_ERR_IO;
-        } else if (rv == EXR_ERR_OUT_OF_MEMORY) {
-            set_err(err, errlen, "out of memory writing");
-            res = EAW_ERR_NOMEM;
-        } else {
-            set_err(err, errlen, "cannot write: %s", lib_msg(&st, rv));
-            res = rv == EXR_ERR_INVALID_ARGUMENT || rv == EXR_ERR_ARGUMENT_OUT_OF_RANGE
-                      ? EAW_ERR_ARG
-                      : EAW_ERR_IO;
-        }
+        res = lib_fail(&st, rv, 1, "cannot write", err, errlen);
     }
     free(tmp);
     return res;
@@ -1290,25 +981,4 @@ eaw_result eaw_exr_get_attr(const eaw_exr *f, int part, const char *name, eaw_at
     default:
         return EAW_ERR_UNSUPPORTED;
     }
-}
-
-int eaw_exr_is_temp_name(const char *name)
-{
-    /* ".<basename>.eawtmp-<pid>-<n>", as eaw_exr_write names its temporaries */
-    const char *b = name ? strrchr(name, '/') : NULL;
-    b = b ? b + 1 : name;
-    if (!b || b[0] != '.') return 0;
-    const char *t = strstr(b + 1, ".eawtmp-");
-    if (!t || t == b + 1) return 0;
-    t += 8;
-    int digits = 0, dash = 0;
-    for (; *t; t++) {
-        if (*t >= '0' && *t <= '9')
-            digits++;
-        else if (*t == '-' && digits && !dash)
-            dash = 1, digits = 0;
-        else
-            return 0;
-    }
-    return dash && digits > 0;
 }

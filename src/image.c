@@ -1,10 +1,25 @@
 /* image.c: building and freeing the in-memory planar parts that exrio reads into and writes from.
  */
-#include "exrio.h"
+#include "exrio_internal.h"
+
+#include <stdarg.h>
+#include <stdio.h>
 
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+
+static void set_err(char *err, size_t errlen, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+static void set_err(char *err, size_t errlen, const char *fmt, ...)
+{
+    if (!err || errlen == 0) return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, errlen, fmt, ap);
+    va_end(ap);
+}
 
 static char *dup_str(const char *s)
 {
@@ -85,4 +100,65 @@ void eaw_part_free(eaw_part *p)
     free(p->channels);
     free(p->name);
     memset(p, 0, sizeof *p);
+}
+
+int eaw_exr_find(const eaw_part *p, const char *name)
+{
+    if (!p || !name) return -1;
+    for (int i = 0; i < p->nchannels; i++)
+        if (p->channels[i].name && strcmp(p->channels[i].name, name) == 0) return i;
+    return -1;
+}
+
+eaw_result eaw_parts_check(const eaw_part *parts, int nparts, char *err, size_t errlen)
+{
+    if (!parts || nparts < 1) {
+        set_err(err, errlen, "nothing to write");
+        return EAW_ERR_ARG;
+    }
+    for (int i = 0; i < nparts; i++) {
+        const eaw_part *p = &parts[i];
+        const int *dw = p->data_window;
+        if (p->width < 1 || p->height < 1 || p->nchannels < 1 || !p->channels ||
+            (int64_t)dw[2] - dw[0] + 1 != p->width || (int64_t)dw[3] - dw[1] + 1 != p->height) {
+            set_err(err, errlen, "part %d: bad size, data window or channel count", i);
+            return EAW_ERR_ARG;
+        }
+        if (p->display_window[2] < p->display_window[0] ||
+            p->display_window[3] < p->display_window[1]) {
+            set_err(err, errlen, "part %d: bad display window", i);
+            return EAW_ERR_ARG;
+        }
+        for (int c = 0; c < p->nchannels; c++) {
+            const eaw_channel *ch = &p->channels[c];
+            if (!ch->name || !*ch->name || strlen(ch->name) > 255) {
+                set_err(err, errlen, "part %d: channel %d has no usable name", i, c);
+                return EAW_ERR_ARG;
+            }
+            if ((ch->type == EAW_PIXEL_UINT && !ch->udata) ||
+                (ch->type != EAW_PIXEL_UINT && !ch->data) ||
+                (ch->type != EAW_PIXEL_UINT && ch->type != EAW_PIXEL_HALF &&
+                 ch->type != EAW_PIXEL_FLOAT)) {
+                set_err(err, errlen, "channel '%s' has no data of its type", ch->name);
+                return EAW_ERR_ARG;
+            }
+            for (int d = 0; d < c; d++)
+                if (strcmp(p->channels[d].name, ch->name) == 0) {
+                    set_err(err, errlen, "channel '%s' appears twice", ch->name);
+                    return EAW_ERR_ARG;
+                }
+        }
+        for (int j = 0; j < i && nparts > 1; j++)
+            if (p->name && parts[j].name && strcmp(p->name, parts[j].name) == 0) {
+                set_err(err, errlen, "part name '%s' appears twice", p->name);
+                return EAW_ERR_ARG;
+            }
+        /* OpenEXR: displayWindow is shared by all parts of a file (the C++ library refuses
+         * files where they differ). */
+        if (memcmp(p->display_window, parts[0].display_window, sizeof p->display_window)) {
+            set_err(err, errlen, "parts of one file must share the display window");
+            return EAW_ERR_ARG;
+        }
+    }
+    return EAW_OK;
 }

@@ -1,0 +1,27 @@
+/* exrio_internal.h: helpers shared by the exrio files only (exrio.c, exrio_path.c,
+ * exrio_guard.c, image.c); not an API for other modules. */
+#ifndef EAW_EXRIO_INTERNAL_H
+#define EAW_EXRIO_INTERNAL_H
+
+#include "exrio.h"
+
+#include <stdint.h>
+
+/* Checks parts to be written: sizes against data windows, channel names (unique, <= 255
+ * bytes), data present for each channel's type, unique part names, one display window. */
+eaw_result eaw_parts_check(const eaw_part *parts, int nparts, char *err, size_t errlen);
+
+/* The temporary that eaw_exr_write writes before renaming over path:
+ * "<dir>/.<basename>.eawtmp-<pid>-<n>", n counting up in this process (malloc'd; NULL if out
+ * of memory). */
+char *eaw_exr_temp_path(const char *path);
+
+/* 1 if path names the same file as the open input (its descriptor src_fd, its src_path):
+ * same device and inode, or the same real path. */
+int eaw_exr_same_file(const char *path, int src_fd, const char *src_path);
+
+/* 1 if every size the EXR header(s) of the file declare fits in its fsize bytes, as OpenEXR's
+ * C++ reader will read them. */
+int eaw_exr_header_fits_file(int fd, int64_t fsize);
+
+#endif
