@@ -43,12 +43,17 @@ typedef struct eaw_exr {
 
 /* Open and parse the header. Refuses deep, multi-view and subsampled parts (EAW_ERR_UNSUPPORTED)
  * and any header whose decoded size (all channels as float) exceeds max_bytes (EAW_ERR_LIMIT;
- * 0 = no limit). On failure *out is NULL and err (if given) holds a one-line reason without the
- * file name. */
+ * 0 = no limit), before allocating pixel memory. Open failures are EAW_ERR_IO ("cannot open:
+ * <strerror>"), not-EXR and corrupt headers EAW_ERR_FORMAT. On failure *out is NULL and err (if
+ * given) holds a one-line reason, lower-case, without the file name. Nothing is printed. */
 eaw_result eaw_exr_open(const char *path, size_t max_bytes, eaw_exr **out, char *err, size_t errlen);
 
-/* Decode the named channels of one part (NULL names = all channels of the part). Channels already
- * decoded are skipped. Chunks decode in parallel with OpenMP. */
+/* Decode the named channels of one part (NULL names = all channels of the part); only those are
+ * decoded. Channels already decoded are skipped. Chunks decode in parallel with OpenMP (thread
+ * count: the OpenMP default, omp_set_num_threads). Tiled parts give level 0. DWAA/DWAB parts,
+ * which OpenEXRCore 3.1 cannot decompress, go through OpenEXR's C++ library. An unknown name is
+ * EAW_ERR_CHANNELS; corrupt or truncated data EAW_ERR_FORMAT, and the part's new planes are
+ * freed again. */
 eaw_result eaw_exr_load(eaw_exr *f, int part, const char *const *names, int nnames, char *err,
                         size_t errlen);
 
@@ -75,20 +80,27 @@ typedef struct eaw_attr {
     float f;
 } eaw_attr;
 
-/* Write parts to path atomically: a temporary file in the same directory, renamed over path
- * when complete; on any failure the temporary is removed and path is untouched.
- * Every channel must have data (or udata for UINT). Channel types are kept, except HALF is
- * forced by opts->half. If src is not NULL, the header attributes of src's part of the same
- * index (or part 0) that the writer does not set itself are copied (chromaticities,
- * worldToCamera, ...).
- * attrs (may be NULL) are added to part 0 and win over copied ones. Channels are written sorted by name whatever their order here. */
+/* Write parts to path atomically as scanline parts: a temporary ".<basename>.eawtmp-<pid>-<n>"
+ * in the same directory, renamed over path when complete; on any failure (ENOSPC, EFBIG, ...:
+ * EAW_ERR_IO "cannot write: <strerror>") the temporary is removed and path is untouched.
+ * A path that is the same file as src's input is refused (EAW_ERR_ARG "output would overwrite
+ * the input"). Every channel must have data (or udata for UINT); parts share one display
+ * window; names over 31 characters set the long-names flag. Channel types are kept, except
+ * that opts->half writes FLOAT as HALF. DWAA/DWAB cannot be written (EAW_ERR_UNSUPPORTED).
+ * If src is not NULL, the header attributes of src's part of the same index (or part 0) are
+ * copied (chromaticities, worldToCamera, pixelAspectRatio, screen window, custom ones), except
+ * those that describe the source's storage (tiles, chunkCount, compression, lineOrder, type,
+ * version, preview, dwaCompressionLevel unless writing DWA). attrs (may be NULL) are added to
+ * part 0 and win over copied ones. Chunks compress in parallel (opts->threads) and are written
+ * in order, so the bytes do not depend on the thread count. Channels are written sorted by
+ * name whatever their order here. */
 eaw_result eaw_exr_write(const char *path, const eaw_part *parts, int nparts, const eaw_exr *src,
                          const eaw_write_options *opts, const eaw_attr *attrs, int nattrs,
                          char *err, size_t errlen);
 
 /* Reads a header attribute of an open file's part into out (kind 0 = m44f, 1 = string,
- * 2 = float, 3 = chromaticities; out->name = name; out->s stays valid until eaw_exr_close). EAW_ERR_CHANNELS if
- * there is no such attribute, EAW_ERR_UNSUPPORTED if it has another type. */
+ * 2 = float, 3 = chromaticities; out->name = name; out->s stays valid until eaw_exr_close).
+ * EAW_ERR_CHANNELS if there is no such attribute, EAW_ERR_UNSUPPORTED if it has another type. */
 eaw_result eaw_exr_get_attr(const eaw_exr *f, int part, const char *name, eaw_attr *out);
 
 /* 1 if name (a path or a base name) is one of eaw_exr_write's temporaries,
