@@ -29,20 +29,27 @@ SEED=${KILL_SEED:-$(od -An -N2 -tu2 /dev/urandom | tr -d ' ')}
 echo "kill seed $SEED"
 hits=0 round=0
 while [ $round -lt 6 ]; do
-    # A random moment within what is left of the run.
-    left=$((N - $(ls out | grep -c '^d_')))
-    [ $left -gt 0 ] || break
-    d=$(awk -v s=$SEED -v r=$round -v t="$T" -v f=$left -v n=$N \
-        'BEGIN { srand(s + r); printf "%.3f", rand() * t * f / n }')
+    # A random moment of what is left: after a random count of frames more are out (polled),
+    # plus a random part of one frame's time, so that the kill lands anywhere in a frame.
+    before=$(ls out | grep -c '^d_')
+    left=$((N - before))
+    [ $left -gt 1 ] || break
+    set -- $(awk -v s=$SEED -v r=$round -v t="$T" -v f=$left -v n=$N \
+        'BEGIN { srand(s + r); printf "%d %.3f", int(rand() * (f - 1)), rand() * t / n }')
+    more=$1 d=$2
     "$EAWDENOISE" 'in/in_####.exr' -o 'out/d_####.exr' --frames 1-$N --skip-existing -q 2>/dev/null &
     pid=$!
+    i=0
+    while [ "$(ls out | grep -c '^d_')" -lt $((before + more)) ] && [ $i -lt 1200 ]; do
+        sleep 0.02; i=$((i + 1))
+    done
     sleep "$d"
     kill -9 $pid 2>/dev/null
     wait $pid 2>/dev/null
     done_now=$(ls out | grep -c '^d_')
     [ "$done_now" -lt $N ] && hits=$((hits + 1))
-    complete_only "after kill $round at ${d}s"
-    echo "round $round: killed at ${d}s, $done_now done, $(ls -a out | grep -c eawtmp) temporaries"
+    complete_only "after kill $round"
+    echo "round $round: killed after $more more frames + ${d}s: $done_now done, $(ls -a out | grep -c eawtmp) temporaries"
     round=$((round + 1))
 done
 [ $hits -ge 1 ] || fail "no kill landed while the run was going"
@@ -88,7 +95,10 @@ for sig in TERM INT; do
     $PY -c 'import os, signal, sys; signal.signal(signal.SIGINT, signal.SIG_DFL); os.execv(sys.argv[1], sys.argv[1:])' \
         "$EAWDENOISE" 'in/in_####.exr' -o 'out/d_####.exr' --frames 1-$N --skip-existing 2>sig.err &
     pid=$!
-    sleep "$(awk -v t="$T" 'BEGIN { printf "%.3f", t / 3 }')"
+    # Once the first frame is out the handlers are surely in place (a signal before main
+    # would just end the process, which proves nothing).
+    i=0
+    while [ ! -e out/d_0001.exr ] && [ $i -lt 600 ]; do sleep 0.05; i=$((i + 1)); done
     kill -$sig $pid
     wait $pid; rc=$?
     case $sig in TERM) want=143 ;; INT) want=130 ;; esac

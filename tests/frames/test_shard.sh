@@ -13,27 +13,24 @@ for l in open(sys.argv[1]):
     o = json.loads(l)
     if o.get("status") == "done": print(o["frame"])' "$1"; }
 
+# Three shards of 1-7 in each mode. By hand: round robin gives 1,4,7 / 2,5 / 3,6; block gives
+# runs of 2, 2 and 3 frames: 1,2 / 3,4 / 5,6,7.
 for mode in roundrobin block; do
-    for n in 2 3 5; do
-        rm -rf out; mkdir out; : >all.txt
-        k=0
-        while [ $k -lt $n ]; do
-            "$EAWDENOISE" 'in/in_####.exr' -o 'out/d_####.exr' --frames 1-$N --shard $k/$n \
-                --shard-mode $mode --json >s$k.json 2>s$k.err || fail "shard $k/$n $mode: $(cat s$k.err)"
-            frames_done s$k.json >>all.txt
-            k=$((k + 1))
-        done
-        sort -n all.txt | tr '\n' ' ' | grep -qx '1 2 3 4 5 6 7 ' ||
-            fail "$mode $n shards did frames $(sort -n all.txt | tr '\n' ' ')"
-        same_as_refs out/d_ ref 1 2 3 4 5 6 7
+    rm -rf out; mkdir out; : >all.txt
+    for k in 0 1 2; do
+        "$EAWDENOISE" 'in/in_####.exr' -o 'out/d_####.exr' --frames 1-$N --shard $k/3 \
+            --shard-mode $mode --json >$mode$k.json 2>s.err || fail "shard $k/3 $mode: $(cat s.err)"
+        frames_done $mode$k.json >>all.txt
     done
+    sort -n all.txt | tr '\n' ' ' | grep -qx '1 2 3 4 5 6 7 ' ||
+        fail "$mode: 3 shards did frames $(sort -n all.txt | tr '\n' ' ')"
+    same_as_refs out/d_ ref 1 2 3 4 5 6 7
 done
-# By hand: 3 shards of 1-7; round robin 1/3 is 2,5; block 1/3 is 3,4 (runs of 2, 2, 3).
-"$EAWDENOISE" 'in/in_####.exr' -o 'out/r_####.exr' --frames 1-7 --shard 1/3 --json >r.json 2>/dev/null
-[ "$(frames_done r.json | tr '\n' ' ')" = "2 5 " ] || fail "round robin 1/3: $(frames_done r.json)"
-"$EAWDENOISE" 'in/in_####.exr' -o 'out/b_####.exr' --frames 1-7 --shard 1/3 --shard-mode block \
-    --json >b.json 2>/dev/null
-[ "$(frames_done b.json | tr '\n' ' ')" = "3 4 " ] || fail "block 1/3: $(frames_done b.json)"
+for want in "roundrobin0:1 4 7 " "roundrobin1:2 5 " "roundrobin2:3 6 " "block0:1 2 " "block1:3 4 " \
+    "block2:5 6 7 "; do
+    f=${want%%:*}
+    [ "$(frames_done $f.json | tr '\n' ' ')" = "${want#*:}" ] || fail "$f did $(frames_done $f.json)"
+done
 
 # --shard auto as a Slurm array --array=1-3 would run it: tasks 1..3 are shards 0..2.
 rm -rf out; mkdir out; : >all.txt

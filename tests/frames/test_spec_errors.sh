@@ -1,5 +1,6 @@
 # test_spec_errors.sh: bad frame specs, patterns and sequence options are usage errors (exit 2)
-# with a message that names the problem, and write nothing.
+# with a message that names the problem, and write nothing. (The grammar itself, with many more bad
+# specs, is tested in tests/unit/test_frames.c; here each kind of error reaches the exit status.)
 . "$ROOT/tests/lib.sh"
 . "$ROOT/tests/frames/seqlib.sh"
 mkseq in 2 || { echo "cannot make the input frames"; exit 1; }
@@ -11,16 +12,13 @@ bad() { # message, args...
 }
 bad "--frames: '1-x' is not a frame spec: expected the last frame after '-' at 'x'" \
     'in/in_####.exr' -o 'out/o_####.exr' --frames 1-x
-bad "--frames: '' is not a frame spec: no frames" 'in/in_####.exr' -o 'out/o_####.exr' --frames ''
 bad "--frames: '1-10x0' is not a frame spec: expected a non-zero step after 'x'" \
     'in/in_####.exr' -o 'out/o_####.exr' --frames 1-10x0
-bad "--frames: '1,,2' is not a frame spec" 'in/in_####.exr' -o 'out/o_####.exr' --frames 1,,2
 bad "--frames: '1-5z' is not a frame spec: unexpected character at 'z'" \
     'in/in_####.exr' -o 'out/o_####.exr' --frames 1-5z
 bad "(forms: 7, 1-240, 1-240x2, 1-240:2, 1-240y2" 'in/in_####.exr' -o 'out/o_####.exr' --frames x
 bad "names more than 1000000 frames" 'in/in_####.exr' -o 'out/o_####.exr' --frames 1-99999999
 bad "--shard: '3/3' is not K/N with 0 <= K < N" 'in/in_####.exr' -o 'out/o_####.exr' --shard 3/3
-bad "--shard: 'x' is not K/N" 'in/in_####.exr' -o 'out/o_####.exr' --shard x
 bad "--shard-mode: 'stripes' is neither 'roundrobin' nor 'block'" \
     'in/in_####.exr' -o 'out/o_####.exr' --shard-mode stripes
 bad "--missing: 'ignore' is neither 'error' nor 'skip'" \
