@@ -3,11 +3,12 @@
 #
 #   make test-farm      installs slurm-wlm and munge with apt-get if they are missing (as root),
 #                       then runs tests/farm/test_parallel.sh and tests/farm/slurm_array.sh
-#   make bench-seq      SEQ_FRAMES=8 SEQ_SIZE=1920x1080: tests/bench/seqbench.sh
+#   make bench-seq      SEQ_FRAMES=8 SEQ_SIZE=1920x1080 SEQ_OPTS=: tests/bench/seqbench.sh
 
 FARM_PKGS = slurm-wlm munge parallel
 SEQ_FRAMES ?= 8
 SEQ_SIZE ?= 1920x1080
+SEQ_OPTS ?=
 
 .PHONY: farm-deps bench-seq
 
@@ -37,4 +38,4 @@ test-farm: all farm-deps
 	echo; echo "$$pass passed, $$fail failed, $$skip skipped"; [ $$fail -eq 0 ]
 
 bench-seq: all
-	sh tests/bench/seqbench.sh $(BUILD) $(SEQ_FRAMES) $(SEQ_SIZE)
+	sh tests/bench/seqbench.sh $(BUILD) $(SEQ_FRAMES) $(SEQ_SIZE) "$(SEQ_OPTS)"
