@@ -1,6 +1,6 @@
-/* exrbench.c: times exrio on a big file (not part of make test; see tests/exrio/README note in
- * the report): open+decode of N named channels, and encode+write of all channels, per thread
- * count. Usage: exrbench FILE.exr THREADS REPEATS [CHANNEL...] */
+/* exrbench.c: times exrio on a big file (not part of make test): open+decode of the named
+ * channels, encode+write of all channels and of the 4 Combined channels, for one thread count.
+ * Usage: exrbench FILE.exr THREADS REPEATS [CHANNEL...]; FILE from `oiio_files.py bench`. */
 #include "exrio.h"
 
 #include <omp.h>

@@ -3,6 +3,8 @@
 own decode dumped as the reference, and checks of files our writer made, read back by OIIO.
 
   oiio_files.py gen DIR           write DIR/*.exr, DIR/*.ref (raw values) and DIR/*.txt (manifest)
+  oiio_files.py bench FILE.exr     a 1920x1080 Blender-style file, 31 noisy float channels, zip
+                                  (for tests/exrio/exrbench.c; not used by make test)
   oiio_files.py dump FILE.exr      write FILE.ref and FILE.txt for a file made elsewhere
   oiio_files.py verify SRC,OUT[,half] ...   each OUT (written by eaw) matches SRC as OIIO reads it
 
@@ -186,6 +188,24 @@ def gen(d):
     write_file(os.path.join(d, "multiview.exr"), [(s, render_like(8, 8, 3))])
 
 
+def bench_file(path):
+    names = (["ViewLayer.Combined." + c for c in "RGBA"] +
+             ["ViewLayer.Normal." + c for c in "XYZ"] +
+             ["ViewLayer.Position." + c for c in "XYZ"] +
+             ["ViewLayer.Denoising Normal." + c for c in "XYZ"] +
+             ["ViewLayer.Denoising Albedo." + c for c in "RGB"] + ["ViewLayer.Depth.Z"] +
+             ["ViewLayer.%s.%s" % (p, c) for p in ["DiffCol", "DiffDir", "DiffInd", "GlossCol"]
+              for c in "RGB"] + ["ViewLayer.Emit." + c for c in "RG"])
+    h, w = 1080, 1920
+    y, x = np.mgrid[0:h, 0:w].astype(np.float32)
+    base = np.sin(x * 0.01) * np.cos(y * 0.013) * 0.5 + 0.5
+    a = np.empty((h, w, len(names)), np.float32)
+    for c in range(len(names)):
+        a[:, :, c] = base * (1 + 0.1 * c) + rng.standard_normal((h, w)).astype(np.float32) * 0.05
+    s = spec_for(w, h, names, ["float"] * len(names), "zip")
+    write_file(path, [(s, a)])
+
+
 def attrs_of(spec):
     return {a.name: a.value for a in spec.extra_attribs}
 
@@ -250,6 +270,8 @@ def verify(src, out, half):
 if __name__ == "__main__":
     if len(sys.argv) >= 3 and sys.argv[1] == "gen":
         gen(sys.argv[2])
+    elif len(sys.argv) == 3 and sys.argv[1] == "bench":
+        bench_file(sys.argv[2])
     elif len(sys.argv) == 3 and sys.argv[1] == "dump":
         dump(sys.argv[2])
     elif len(sys.argv) >= 3 and sys.argv[1] == "verify":
