@@ -19,8 +19,13 @@ static void set_err(char *err, size_t errlen, const char *what, const char *path
 {
     if (!err || errlen == 0) return;
     std::string m = what ? what : "unknown error";
-    for (size_t at; path && *path && (at = m.find(path)) != std::string::npos;)
-        m.replace(at, std::strlen(path), "file");
+    if (path && *path) {
+        const std::string forms[] = {std::string("image file \"") + path + "\"",
+                                     std::string("\"") + path + "\"", path};
+        for (const std::string &f : forms)
+            for (size_t at; (at = m.find(f)) != std::string::npos;)
+                m.replace(at, f.size(), "the file");
+    }
     for (char &c : m)
         if (c == '\n' || c == '\r') c = ' ';
     std::snprintf(err, errlen, "corrupt or truncated DWA data: %s", m.c_str());

@@ -6,7 +6,7 @@
  *                                             opens) and compare with a full decode
  *   exrcmp copy IN OUT [COMPRESSION [half]]   read every part of IN, write OUT with IN as source
  *   exrcmp refuse FILE CODE TEXT              open+load must fail with eaw_result CODE, TEXT in
- *                                             the message
+ *                                             the one-line message, the file name not
  *   exrcmp names FILE                         print part names, one per line ("-" for none)
  */
 #include "exrio.h"
@@ -235,7 +235,8 @@ static int refuse(const char *path, int code, const char *text)
     for (int pi = 0; r == EAW_OK && pi < f->nparts; pi++)
         r = eaw_exr_load(f, pi, NULL, 0, err, sizeof err);
     eaw_exr_close(f);
-    if ((int)r != code || !strstr(err, text)) {
+    const char *base = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
+    if ((int)r != code || !strstr(err, text) || strstr(err, base) || strchr(err, '\n')) {
         printf("FAIL: %s: result %d '%s', wanted %d with '%s'\n", path, r, err, code, text);
         return 1;
     }

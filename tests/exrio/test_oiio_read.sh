@@ -21,6 +21,12 @@ done
 names=$("$EXRCMP" names files/multipart.exr | tr '\n' ' ')
 [ "$names" = "beauty normal ids " ] || fail "part names: $names"
 
+# corrupt DWA data goes through the C++ fallback: 4 = EAW_ERR_FORMAT, a reason without the name
+head -c 3000 files/generic_dwaa.exr >dwa_cut.exr
+"$EXRCMP" refuse dwa_cut.exr 4 "corrupt or truncated DWA data" || fail "truncated DWA"
+head -c 2000 files/tiled_zip.exr >tiled_cut.exr
+"$EXRCMP" refuse tiled_cut.exr 4 "corrupt or truncated" || fail "truncated tiles"
+
 # refusals: 5 = EAW_ERR_UNSUPPORTED
 "$EXRCMP" refuse files/multiview.exr 5 "multi-view" || fail "multi-view not refused"
 if command -v oiiotool >/dev/null 2>&1 &&
