@@ -14,6 +14,15 @@ typedef __m256 vf;
 #define V_SCALE(p, n)                                                                              \
     ((p)*_mm256_castsi256_ps(                                                                      \
         _mm256_slli_epi32(_mm256_add_epi32(_mm256_cvtps_epi32(n), _mm256_set1_epi32(127)), 23)))
+/* Lanes lo <= l < hi (masked load: the other lanes' memory is not touched). */
+static inline __m256 load_lanes(const float *p, int lo, int hi)
+{
+    const __m256i idx = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    __m256i m = _mm256_andnot_si256(_mm256_cmpgt_epi32(_mm256_set1_epi32(lo), idx),
+                                    _mm256_cmpgt_epi32(_mm256_set1_epi32(hi), idx));
+    return _mm256_maskload_ps(p, m);
+}
+#define V_LOAD_PART(p, lo, hi) load_lanes((p), (lo), (hi))
 #define ROW_FN eaw_row_avx2
 #define EXP2_FN eaw_exp2_avx2
 #include "atrous_kernel.h"

@@ -13,6 +13,9 @@ typedef __m512 vf;
 /* p * 2^n; a result below 2^-126 is flushed to 0 under FTZ, exactly as the AVX2 kernel's
  * exponent-field construction gives, so both kernels produce the same bits. */
 #define V_SCALE(p, n) _mm512_scalef_ps((p), (n))
+/* Lanes lo <= l < hi (masked load: the other lanes' memory is not touched). */
+#define V_LOAD_PART(p, lo, hi)                                                                     \
+    _mm512_maskz_loadu_ps((__mmask16)(((1u << (hi)) - 1u) & ~((1u << (lo)) - 1u)), (p))
 #define ROW_FN eaw_row_avx512
 #define EXP2_FN eaw_exp2_avx512
 #include "atrous_kernel.h"

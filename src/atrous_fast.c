@@ -6,8 +6,10 @@
  *   t = log2 h - log2(e) (|dc|^2/σ_c^2 + |dn|^2/(s^2 σ_n^2) + |dp|^2/σ_p^2), evaluated by
  *   vexp2 in atrous_kernel.h (range reduction to [-1/2, 1/2], degree-5 polynomial; relative
  *   error <= 3e-7 against exp over [-87, 0], tested in tests/unit/test_atrous_fast.c);
- * - the centre pixel's 9 values stay in registers over the 24 other taps; interior vectors
- *   run without bounds checks, the border band and the row end with per-tap checks;
+ * - w(p, q) = w(q, p): each pair's weight is evaluated once and used for both pixels (a
+ *   ring of weight rows per thread, see atrous_kernel.h), so 12 exponentials per pixel;
+ * - the centre pixel's 9 values stay in registers over the taps; interior vectors run
+ *   without bounds checks, the border band and the row end with per-tap checks;
  * - rows are visited in the order r, r+s, r+2s, ... for r = 0..s-1, so the five source rows
  *   a row needs were mostly just used by the previous row of the same order (at s = 16 a
  *   plain top-down order streams every source row from memory five times);
@@ -135,18 +137,29 @@ static void mark_color(const float *const src[3], float *clean[3], float *ok, un
     }
 }
 
+/* Runs every row of a level; returns -1 when out of memory, else whether an output is not
+ * finite. */
 static int run_rows(const eaw_level *L, eaw_row_fn row, const int *order, int threads)
 {
-    int bad = 0;
-#pragma omp parallel num_threads(threads) reduction(| : bad)
+    int bad = 0, nomem = 0;
+    /* Pads: the widest vector (16 lanes) read past either end of a weight row. */
+    const long long pad = 32, stride = L->w + 2 * pad;
+#pragma omp parallel num_threads(threads) reduction(| : bad, nomem)
     {
+        eaw_ring ring = {calloc((size_t)(3 * 12 * stride), sizeof(float)),
+                         stride,
+                         pad,
+                         12 * stride,
+                         {-1, -1, -1}};
+        nomem = ring.w == NULL;
         unsigned csr = eaw_fp_enter();
 #pragma omp for schedule(static)
         for (int k = 0; k < L->h; k++)
-            bad |= row(L, order[k]);
+            if (ring.w) bad |= row(L, order[k], &ring);
         eaw_fp_leave(csr);
+        free(ring.w);
     }
-    return bad;
+    return nomem ? -1 : bad;
 }
 
 eaw_result eaw_atrous_fast_run(eaw_job *job, eaw_row_fn row)
@@ -251,6 +264,10 @@ eaw_result eaw_atrous_fast_run(eaw_job *job, eaw_row_fn row)
                 for (long long y = r0; y < h; y += s)
                     order[k++] = (int)y;
             int out_bad = run_rows(&L, row, order, T);
+            if (out_bad < 0) {
+                r = EAW_ERR_NOMEM;
+                goto done;
+            }
             if (flags) out_bad |= fixup(&L, flags, src, T);
             color_bad = out_bad;
         }

@@ -34,11 +34,21 @@ typedef struct eaw_level {
     float *o[3];       /* c_{i+1} */
 } eaw_level;
 
-/* Filters row y of one level into L->o; returns nonzero when an output is not finite. */
-typedef int (*eaw_row_fn)(const eaw_level *L, int y);
-int eaw_row_scalar(const eaw_level *L, int y); /* atrous_fast.c */
-int eaw_row_avx2(const eaw_level *L, int y);   /* atrous_avx2.c */
-int eaw_row_avx512(const eaw_level *L, int y); /* atrous_avx512.c */
+/* A thread's ring of forward-weight rows (see atrous_kernel.h): 3 slots of 12 rows of
+ * stride floats, each row with pad zero floats before and after the w weights. */
+typedef struct eaw_ring {
+    float *w;
+    long long stride, pad, slot; /* slot = 12 * stride */
+    long long row[3];            /* image row held by each slot, -1 = none */
+} eaw_ring;
+
+/* Filters row y of one level into L->o, with this thread's ring (rows of one level, visited
+ * in any order; fastest in the interleaved order); returns nonzero when an output is not
+ * finite. */
+typedef int (*eaw_row_fn)(const eaw_level *L, int y, eaw_ring *ring);
+int eaw_row_scalar(const eaw_level *L, int y, eaw_ring *ring); /* atrous_fast.c */
+int eaw_row_avx2(const eaw_level *L, int y, eaw_ring *ring);   /* atrous_avx2.c */
+int eaw_row_avx512(const eaw_level *L, int y, eaw_ring *ring); /* atrous_avx512.c */
 
 /* vexp2 of atrous_kernel.h over an array, with FTZ/DAZ as in the kernel (for the tests). */
 void eaw_exp2_scalar(const float *t, float *r, size_t n);

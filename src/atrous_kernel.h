@@ -9,8 +9,10 @@
  *   V_MAX(a, c)        a > c ? a : c lane-wise (c where a is NaN)
  *   V_ROUND(t)         round to nearest, ties to even
  *   V_SCALE(p, n)      p * 2^n for integral n in [-127, 0]
- *   ROW_FN             the name of the eaw_row_fn to define
+ *   ROW_FN             the name of the eaw_row_fn to define (see eaw_row_fn)
  *   EXP2_FN            the name of the eaw_exp2_* test entry to define
+ *   V_LOAD_PART(p, lo, hi)  optional: lanes lo <= l < hi of p, 0 elsewhere, without touching
+ *                      the memory of the other lanes (masked load)
  * With FMA the fused forms round once; without, twice: the only arithmetic difference
  * between the ISAs (see atrous_fast.c).
  */
@@ -30,9 +32,6 @@ static const float eaw_log2h[5][5] = {{-8, -6, (float)(EAW_L3 - 4), -6, -8},
                                        (float)(EAW_L3 - 4)},
                                       {-6, -4, (float)(EAW_L3 - 2), -4, -6},
                                       {-8, -6, (float)(EAW_L3 - 4), -6, -8}};
-
-/* Whether this CPU can run isa (cpu.c); EAW_ISA_AUTO and REFERENCE/SCALAR always can. */
-int eaw_isa_supported(eaw_isa isa);
 
 /* 2^f on f in [-1/2, 1/2]: degree-5 polynomial fitted for relative error (Remez-like
  * iteration); 2.4e-7 relative error evaluated in float, 7.5e-8 exact. */
@@ -58,8 +57,12 @@ static ALWAYS_INLINE vf vexp2(vf t)
 }
 
 /* Lanes x = qa..qa+VW-1 of row, 0 outside [0, w). */
-static inline vf load_part(const float *row, long long qa, int w)
+static inline vf load_part(const float *row, long long qa, long long w)
 {
+#ifdef V_LOAD_PART
+    long long lo = qa < 0 ? -qa : 0, hi = w - qa;
+    return V_LOAD_PART(row + qa, (int)(lo < VW ? lo : VW), (int)(hi < 0 ? 0 : hi < VW ? hi : VW));
+#endif
     float t[VW];
     for (int l = 0; l < VW; l++)
         t[l] = qa + l >= 0 && qa + l < w ? row[qa + l] : 0.0f;
@@ -68,30 +71,66 @@ static inline vf load_part(const float *row, long long qa, int w)
     return v;
 }
 
-/* One tap's squared guide distance |g(p) - g(q)|^2, and q's values through *q. */
+/* 1 for lanes qa..qa+VW-1 inside [0, w) whose centre x0+l is inside too, else 0. */
+static inline vf mask_part(long long qa, long long x0, long long w)
+{
+    float t[VW];
+    for (int l = 0; l < VW; l++)
+        t[l] = qa + l >= 0 && qa + l < w && x0 + l < w ? 1.0f : 0.0f;
+    vf v;
+    memcpy(&v, t, sizeof v);
+    return v;
+}
+
+/* |g(p) - g(q)|^2 over three channels. */
 static ALWAYS_INLINE vf dist3(const vf g[3], const vf q[3])
 {
     vf da = g[0] - q[0], db = g[1] - q[1], dc = g[2] - q[2];
     return V_FMA(dc, dc, V_FMA(db, db, da * da));
 }
 
-/* The weight of one tap from its colour and guide distances (the single exponential). */
-static ALWAYS_INLINE vf tap_weight(vf t, vf dc, vf dn, vf dp, vf kc, vf kn, vf kp, int uc, int hn,
-                                   int hp)
-{
-    if (uc) t = V_FNMA(kc, dc, t);
-    if (hn) t = V_FNMA(kn, dn, t);
-    if (hp) t = V_FNMA(kp, dp, t);
-    return vexp2(t);
-}
+/*
+ * Symmetry: w(p, q) = w(q, p) (h is symmetric, and so is each distance), so each pair's
+ * weight is evaluated once. Of the 24 non-centre offsets o, the 12 "forward" ones (dy > 0,
+ * or dy = 0 and dx > 0) are computed at p and stored in a ring of weight rows, W_o(p) =
+ * w(p, p + o); the other 12 are read back from there: w(p, p - o) = W_o(p - o), from the
+ * rows y - s and y - 2s (the previous rows of the interleaved order, so they are usually
+ * in the ring already) and from this row at x - dx s (stored moments before).
+ */
+static const int FDX[12] = {1, 2, -2, -1, 0, 1, 2, -2, -1, 0, 1, 2};
+static const int FDY[12] = {0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2};
+
+typedef struct rowctx {
+    const eaw_level *L;
+    long long s, w, y, yo;
+    long long fro[3]; /* offsets of rows y, y+s, y+2s (forward taps) */
+    long long bro[3]; /* offsets of rows y, y-s, y-2s (backward taps) */
+    int fok[3], bok[3];
+    float *fw;          /* weight slot of row y: fw + k*stride + x is W_k(y, x) */
+    const float *bw[3]; /* weight slots of rows y, y-s, y-2s */
+    long long stride;
+} rowctx;
 
 typedef struct centre {
-    vf c[3], n[3], p[3];
+    vf c[3], n[3], p[3], ok;
     vf sw, s[3];
 } centre;
 
-static ALWAYS_INLINE void centre_start(centre *C)
+static ALWAYS_INLINE void load_centre(const rowctx *R, centre *C, long long x0, int part, int hn,
+                                      int hp, int hok)
 {
+    const eaw_level *L = R->L;
+    for (int ch = 0; ch < 3; ch++) {
+        const long long o = R->yo;
+        C->c[ch] = part ? load_part(L->c[ch] + o, x0, R->w) : V_LOAD(L->c[ch] + o + x0);
+        C->n[ch] = !hn    ? V_SET1(0.0f)
+                   : part ? load_part(L->n[ch] + o, x0, R->w)
+                          : V_LOAD(L->n[ch] + o + x0);
+        C->p[ch] = !hp    ? V_SET1(0.0f)
+                   : part ? load_part(L->p[ch] + o, x0, R->w)
+                          : V_LOAD(L->p[ch] + o + x0);
+    }
+    C->ok = hok ? load_part(L->ok + R->yo, x0, R->w) : V_SET1(1.0f);
     const vf h00 = V_SET1(EAW_H00);
     C->sw = h00;
     for (int ch = 0; ch < 3; ch++)
@@ -106,142 +145,173 @@ static ALWAYS_INLINE void accumulate(centre *C, vf wt, const vf q[3])
     C->s[2] = V_FMA(wt, q[2], C->s[2]);
 }
 
+/* Forward tap k of lanes x0..: computes and stores W_k; accumulates it when acc.
+ * CK: the tap or the lanes may leave the image (checked and masked). */
+static ALWAYS_INLINE void tap_fwd(const rowctx *R, centre *C, long long x0, int k, const int CK,
+                                  int part0, int uc, int hn, int hp, int hok, int acc)
+{
+    const eaw_level *L = R->L;
+    const int dy = FDY[k];
+    if (!R->fok[dy]) return;
+    const long long qa = x0 + FDX[k] * R->s, ro = R->fro[dy];
+    int part = 0;
+    if (CK) {
+        if (qa + VW <= 0 || qa >= R->w)
+            return; /* W_k here is read only for lanes outside the image */
+        part = part0 || qa < 0 || qa + VW > R->w;
+    }
+    vf qc[3], qn[3], qp[3];
+    vf t = V_SET1(eaw_log2h[dy + 2][FDX[k] + 2]);
+    for (int ch = 0; ch < 3; ch++)
+        qc[ch] = part ? load_part(L->c[ch] + ro, qa, R->w) : V_LOAD(L->c[ch] + ro + qa);
+    if (uc) t = V_FNMA(V_SET1(L->kc), dist3(C->c, qc), t);
+    if (hn) {
+        for (int ch = 0; ch < 3; ch++)
+            qn[ch] = part ? load_part(L->n[ch] + ro, qa, R->w) : V_LOAD(L->n[ch] + ro + qa);
+        t = V_FNMA(V_SET1(L->kn), dist3(C->n, qn), t);
+    }
+    if (hp) {
+        for (int ch = 0; ch < 3; ch++)
+            qp[ch] = part ? load_part(L->p[ch] + ro, qa, R->w) : V_LOAD(L->p[ch] + ro + qa);
+        t = V_FNMA(V_SET1(L->kp), dist3(C->p, qp), t);
+    }
+    vf wt = vexp2(t);
+    if (hok) wt = wt * (C->ok * load_part(L->ok + ro, qa, R->w));
+    if (CK && part) wt = wt * mask_part(qa, x0, R->w);
+    V_STORE(R->fw + k * R->stride + x0, wt);
+    if (acc) accumulate(C, wt, qc);
+}
+
+/* Backward tap k: w(p, p - o_k) = W_k(p - o_k), read from the ring. */
+static ALWAYS_INLINE void tap_bwd(const rowctx *R, centre *C, long long x0, int k, const int CK)
+{
+    const eaw_level *L = R->L;
+    const int dy = FDY[k];
+    if (!R->bok[dy]) return;
+    const long long qa = x0 - FDX[k] * R->s, ro = R->bro[dy];
+    int part = 0;
+    if (CK) {
+        if (qa + VW <= 0 || qa >= R->w) return;
+        part = qa < 0 || qa + VW > R->w;
+    }
+    /* The ring's zero pads make W_k = 0 for qa outside the row. */
+    vf wt = V_LOAD(R->bw[dy] + k * R->stride + qa), qc[3];
+    for (int ch = 0; ch < 3; ch++)
+        qc[ch] = part ? load_part(L->c[ch] + ro, qa, R->w) : V_LOAD(L->c[ch] + ro + qa);
+    accumulate(C, wt, qc);
+}
+
 /* Writes lanes (all, or the first nl) and returns a vector that is NaN where an output is
  * not finite (x - x is NaN exactly then). */
-static ALWAYS_INLINE vf finish(const eaw_level *L, centre *C, long long at, int nl)
+static ALWAYS_INLINE vf finish(const rowctx *R, centre *C, long long x0, long long nl)
 {
     vf o[3] = {C->s[0] / C->sw, C->s[1] / C->sw, C->s[2] / C->sw};
     for (int ch = 0; ch < 3; ch++) {
+        float *dst = R->L->o[ch] + R->yo + x0;
         if (nl < VW) {
             float t[VW];
             memcpy(t, &o[ch], sizeof t);
-            memcpy(L->o[ch] + at, t, (size_t)nl * sizeof(float));
+            memcpy(dst, t, (size_t)nl * sizeof(float));
         } else {
-            V_STORE(L->o[ch] + at, o[ch]);
+            V_STORE(dst, o[ch]);
         }
     }
     return (o[0] - o[0]) + (o[1] - o[1]) + (o[2] - o[2]);
 }
 
-/* Interior lanes x0..x0+VW-1 of a row: every tap inside, no checks, fully unrolled.
- * UC/HN/HP: colour, normal, position terms on. */
-static ALWAYS_INLINE vf pixels_inside(const eaw_level *L, const long long *rowoff, const int *rowok,
-                                      long long yo, long long x0, const int UC, const int HN,
+/* Interior lanes x0..x0+VW-1: every tap inside, nothing checked, fully unrolled. */
+static ALWAYS_INLINE vf pixels_inside(const rowctx *R, long long x0, const int UC, const int HN,
                                       const int HP)
 {
-    const long long s = L->s;
     centre C;
-    for (int ch = 0; ch < 3; ch++) {
-        C.c[ch] = V_LOAD(L->c[ch] + yo + x0);
-        C.n[ch] = HN ? V_LOAD(L->n[ch] + yo + x0) : V_SET1(0.0f);
-        C.p[ch] = HP ? V_LOAD(L->p[ch] + yo + x0) : V_SET1(0.0f);
-    }
-    centre_start(&C);
-    const vf kc = V_SET1(L->kc), kn = V_SET1(L->kn), kp = V_SET1(L->kp);
-#pragma GCC unroll 5
-    for (int j = 0; j < 5; j++) {
-        if (!rowok[j]) continue;
-#pragma GCC unroll 5
-        for (int i = 0; i < 5; i++) {
-            if (i == 2 && j == 2) continue;
-            const long long q = rowoff[j] + x0 + (i - 2) * s;
-            vf qc[3], qn[3], qp[3], dn = V_SET1(0.0f), dp = V_SET1(0.0f);
-            for (int ch = 0; ch < 3; ch++)
-                qc[ch] = V_LOAD(L->c[ch] + q);
-            if (HN) {
-                for (int ch = 0; ch < 3; ch++)
-                    qn[ch] = V_LOAD(L->n[ch] + q);
-                dn = dist3(C.n, qn);
-            }
-            if (HP) {
-                for (int ch = 0; ch < 3; ch++)
-                    qp[ch] = V_LOAD(L->p[ch] + q);
-                dp = dist3(C.p, qp);
-            }
-            vf wt =
-                tap_weight(V_SET1(eaw_log2h[j][i]), dist3(C.c, qc), dn, dp, kc, kn, kp, UC, HN, HP);
-            accumulate(&C, wt, qc);
-        }
-    }
-    return finish(L, &C, yo + x0, VW);
+    load_centre(R, &C, x0, 0, HN, HP, 0);
+#pragma GCC unroll 12
+    for (int k = 0; k < 12; k++)
+        tap_fwd(R, &C, x0, k, 0, 0, UC, HN, HP, 0, 1);
+#pragma GCC unroll 12
+    for (int k = 0; k < 12; k++)
+        tap_bwd(R, &C, x0, k, 0);
+    return finish(R, &C, x0, VW);
 }
 
-/* Lanes x0..x0+VW-1 where taps may leave the image (border band, row end): the same
- * arithmetic as pixels_inside, with out-of-image taps skipped or masked to weight 0. */
-__attribute__((noinline)) static vf pixels_border(const eaw_level *L, const long long *rowoff,
-                                                  const int *rowok, long long yo, long long x0)
+/* Lanes x0..x0+VW-1 where taps may leave the image, or of levels with non-finite colour:
+ * the same arithmetic as pixels_inside, out-of-image taps skipped or masked to weight 0.
+ * acc = 0: only the forward weights (to refill the ring). */
+__attribute__((noinline)) static vf pixels_border(const rowctx *R, long long x0, int acc)
 {
-    const int w = L->w, hn = L->n[0] != NULL, hp = L->p[0] != NULL, uc = L->kc > 0;
-    const long long s = L->s;
-    const int nl = x0 + VW > w ? (int)(w - x0) : VW;
+    const eaw_level *L = R->L;
+    const int hn = L->n[0] != NULL, hp = L->p[0] != NULL, uc = L->kc > 0, hok = L->ok != NULL;
+    const int part0 = x0 + VW > R->w;
     centre C;
-    for (int ch = 0; ch < 3; ch++) {
-        C.c[ch] = load_part(L->c[ch] + yo, x0, w);
-        C.n[ch] = hn ? load_part(L->n[ch] + yo, x0, w) : V_SET1(0.0f);
-        C.p[ch] = hp ? load_part(L->p[ch] + yo, x0, w) : V_SET1(0.0f);
-    }
-    centre_start(&C);
-    const vf kc = V_SET1(L->kc), kn = V_SET1(L->kn), kp = V_SET1(L->kp);
-    for (int j = 0; j < 5; j++) {
-        if (!rowok[j]) continue;
-        const long long ro = rowoff[j];
-        for (int i = 0; i < 5; i++) {
-            if (i == 2 && j == 2) continue;
-            const long long qa = x0 + (i - 2) * s;
-            if (qa + VW <= 0 || qa >= w) continue;
-            vf qc[3], qn[3], qp[3], dn = V_SET1(0.0f), dp = V_SET1(0.0f);
-            for (int ch = 0; ch < 3; ch++)
-                qc[ch] = load_part(L->c[ch] + ro, qa, w);
-            if (hn) {
-                for (int ch = 0; ch < 3; ch++)
-                    qn[ch] = load_part(L->n[ch] + ro, qa, w);
-                dn = dist3(C.n, qn);
-            }
-            if (hp) {
-                for (int ch = 0; ch < 3; ch++)
-                    qp[ch] = load_part(L->p[ch] + ro, qa, w);
-                dp = dist3(C.p, qp);
-            }
-            vf wt =
-                tap_weight(V_SET1(eaw_log2h[j][i]), dist3(C.c, qc), dn, dp, kc, kn, kp, uc, hn, hp);
-            if (L->ok) wt = wt * load_part(L->ok + ro, qa, w);
-            if (qa < 0 || qa + VW > w) {
-                float m[VW];
-                for (int l = 0; l < VW; l++)
-                    m[l] = qa + l >= 0 && qa + l < w ? 1.0f : 0.0f;
-                vf mv;
-                memcpy(&mv, m, sizeof mv);
-                wt = wt * mv;
-            }
-            accumulate(&C, wt, qc);
-        }
-    }
-    return finish(L, &C, yo + x0, nl);
+    load_centre(R, &C, x0, part0, hn, hp, hok);
+    for (int k = 0; k < 12; k++)
+        tap_fwd(R, &C, x0, k, 1, part0, uc, hn, hp, hok, acc);
+    if (!acc) return V_SET1(0.0f);
+    for (int k = 0; k < 12; k++)
+        tap_bwd(R, &C, x0, k, 1);
+    return finish(R, &C, x0, part0 ? R->w - x0 : VW);
 }
 
-/* HOK < 0: every vector through pixels_border (the rare non-finite colour levels). */
-static ALWAYS_INLINE int row_body(const eaw_level *L, int y, const int UC, const int HN,
-                                  const int HP, const int HOK)
+static void rowctx_init(rowctx *R, const eaw_level *L, eaw_ring *G, long long y, int slot,
+                        const int slots[3])
 {
-    const int w = L->w;
-    const long long s = L->s, yo = (long long)y * w;
-    long long rowoff[5];
-    int rowok[5];
-    for (int j = 0; j < 5; j++) {
-        long long qy = y + (long long)(j - 2) * s;
-        rowok[j] = qy >= 0 && qy < L->h;
-        rowoff[j] = rowok[j] ? qy * w : 0;
+    R->L = L;
+    R->s = L->s;
+    R->w = L->w;
+    R->y = y;
+    R->yo = y * L->w;
+    R->stride = G->stride;
+    for (int d = 0; d < 3; d++) {
+        long long fy = y + d * L->s, by = y - d * L->s;
+        R->fok[d] = fy < L->h;
+        R->bok[d] = by >= 0;
+        R->fro[d] = R->fok[d] ? fy * L->w : 0;
+        R->bro[d] = R->bok[d] ? by * L->w : 0;
+        R->bw[d] = slots[d] >= 0 ? G->w + (size_t)slots[d] * G->slot + G->pad : NULL;
     }
+    R->fw = G->w + (size_t)slot * G->slot + G->pad;
+}
+
+/* The ring slot holding row y, or -1. */
+static int find_slot(const eaw_ring *G, long long y)
+{
+    for (int i = 0; i < 3; i++)
+        if (G->row[i] == y) return i;
+    return -1;
+}
+
+static int free_slot(int a, int b)
+{
+    for (int i = 0; i < 3; i++)
+        if (i != a && i != b) return i;
+    return -1;
+}
+
+/* Fills ring slot `slot` with the forward weights of row y (no output). */
+static void refill(const eaw_level *L, eaw_ring *G, long long y, int slot)
+{
+    const int none[3] = {-1, -1, -1};
+    rowctx R;
+    rowctx_init(&R, L, G, y, slot, none);
+    for (long long x0 = 0; x0 < L->w; x0 += VW)
+        pixels_border(&R, x0, 0);
+    G->row[slot] = y;
+}
+
+static ALWAYS_INLINE int row_body(const rowctx *R, const int UC, const int HN, const int HP,
+                                  const int INSIDE)
+{
+    const long long w = R->w, s = R->s;
     const long long xlo = 2 * s < w ? 2 * s : w, xhi = w - 2 * s;
     vf acc = V_SET1(0.0f);
     long long x0 = 0;
     for (; x0 < xlo; x0 += VW)
-        acc = acc + pixels_border(L, rowoff, rowok, yo, x0);
-    if (HOK >= 0)
+        acc = acc + pixels_border(R, x0, 1);
+    if (INSIDE)
         for (; x0 + VW <= xhi; x0 += VW)
-            acc = acc + pixels_inside(L, rowoff, rowok, yo, x0, UC, HN, HP);
+            acc = acc + pixels_inside(R, x0, UC, HN, HP);
     for (; x0 < w; x0 += VW)
-        acc = acc + pixels_border(L, rowoff, rowok, yo, x0);
+        acc = acc + pixels_border(R, x0, 1);
     float a[VW];
     memcpy(a, &acc, sizeof a);
     int bad = 0;
@@ -250,28 +320,32 @@ static ALWAYS_INLINE int row_body(const eaw_level *L, int y, const int UC, const
     return bad;
 }
 
-void EXP2_FN(const float *t, float *r, size_t n)
-{
-    unsigned csr = eaw_fp_enter();
-    for (size_t i = 0; i < n; i += VW) {
-        vf v = vexp2(load_part(t + i, 0, n - i < VW ? (int)(n - i) : VW));
-        float o[VW];
-        memcpy(o, &v, sizeof o);
-        memcpy(r + i, o, (n - i < VW ? n - i : VW) * sizeof(float));
-    }
-    eaw_fp_leave(csr);
-}
-
 /* One instantiation per combination of terms, so the inner loop carries no flags; levels
  * with non-finite colour (L->ok set) take the checked path throughout. */
-int ROW_FN(const eaw_level *L, int y)
+int ROW_FN(const eaw_level *L, int y, eaw_ring *G)
 {
-    if (L->ok) return row_body(L, y, 0, 0, 0, -1);
+    const long long s = L->s;
+    int s1 = y - s >= 0 ? find_slot(G, y - s) : -1;
+    int s2 = y - 2 * s >= 0 ? find_slot(G, y - 2 * s) : -1;
+    if (y - s >= 0 && s1 < 0) {
+        s1 = free_slot(s2, -1);
+        refill(L, G, y - s, s1);
+    }
+    if (y - 2 * s >= 0 && s2 < 0) {
+        s2 = free_slot(s1, -1);
+        refill(L, G, y - 2 * s, s2);
+    }
+    const int slot = free_slot(s1, s2);
+    const int slots[3] = {slot, s1, s2};
+    rowctx R;
+    rowctx_init(&R, L, G, y, slot, slots);
+    G->row[slot] = y;
+    if (L->ok) return row_body(&R, 0, 0, 0, 0);
     const int UC = L->kc > 0, HN = L->n[0] != NULL, HP = L->p[0] != NULL;
     switch (UC | HN << 1 | HP << 2) {
 #define CASE(k)                                                                                    \
     case k:                                                                                        \
-        return row_body(L, y, k & 1, (k >> 1) & 1, (k >> 2) & 1, 0);
+        return row_body(&R, k & 1, (k >> 1) & 1, (k >> 2) & 1, 1);
         CASE(0)
         CASE(1)
         CASE(2)
@@ -283,4 +357,16 @@ int ROW_FN(const eaw_level *L, int y)
 #undef CASE
     }
     return 1;
+}
+
+void EXP2_FN(const float *t, float *r, size_t n)
+{
+    unsigned csr = eaw_fp_enter();
+    for (size_t i = 0; i < n; i += VW) {
+        vf v = vexp2(load_part(t + i, 0, n - i < VW ? (long long)(n - i) : VW));
+        float o[VW];
+        memcpy(o, &v, sizeof o);
+        memcpy(r + i, o, (n - i < VW ? n - i : VW) * sizeof(float));
+    }
+    eaw_fp_leave(csr);
 }

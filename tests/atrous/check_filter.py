@@ -2,8 +2,8 @@
 # the DESIGN "filter contract (literal mode)" and the documented non-finite rules.
 # usage: /usr/bin/python3 check_filter.py DRIVER ISA[,ISA...] [THREADS [SAME]]
 # Exit 0 when every case is within 1e-5 x (finite input colour range) for every ISA that the
-# CPU supports, 1 otherwise. SAME = ISA:THREADS,ISA:THREADS,...: those runs must also give
-# byte-identical output on every case; the largest difference between the listed ISAs is printed.
+# CPU supports, 1 otherwise. SAME = groups of ISA:THREADS,ISA:THREADS,... separated by "/":
+# the runs of each group must also give byte-identical output on every case.
 import math
 import os
 import subprocess
@@ -146,21 +146,13 @@ def cases():
     return out
 
 
-def run(driver, W, H, levels, sc, sn, sp, nrm, pos, isa, threads):
-    args = [driver, str(W), str(H), str(levels), repr(sc), repr(sn), repr(sp),
-            str(int(nrm is not None)), str(int(pos is not None)), isa, str(threads),
-            "in.raw", "out.raw"]
-    p = subprocess.run(args, capture_output=True, text=True)
-    out = open("out.raw", "rb").read() if p.returncode == 0 else None
-    return p, out
-
-
 def main():
     driver, isas = sys.argv[1], sys.argv[2].split(",")
     threads = sys.argv[3] if len(sys.argv) > 3 else "2"
-    same = [x.split(":") for x in sys.argv[4].split(",")] if len(sys.argv) > 4 else []
+    groups = [g.split(",") for g in sys.argv[4].split("/")] if len(sys.argv) > 4 else []
+    checked = [f"{isa}:{threads}" for isa in isas]
+    configs = checked + [c for g in groups for c in g if c not in checked]
     fails = 0
-    worst = 0.0
     for (name, W, H, col, nrm, pos), levels, (sc, sn, sp) in cases():
         planes = [col] + [a for a in (nrm, pos) if a is not None]
         np.concatenate([a.reshape(-1) for a in planes]).astype("<f4").tofile("in.raw")
@@ -169,45 +161,52 @@ def main():
         fin = col[np.isfinite(col)]
         rng_ = float(fin.max() - fin.min()) if fin.size else 1.0
         tol = 1e-5 * max(rng_, 1e-30)
-        for isa in isas:
-            p, _ = run(driver, W, H, levels, sc, sn, sp, nrm, pos, isa, threads)
-            if p.returncode == EAW_ERR_ISA:
-                print(f"skip {name} {isa}: not supported by this CPU")
+        args = [driver, str(W), str(H), str(levels), repr(sc), repr(sn), repr(sp),
+                str(int(nrm is not None)), str(int(pos is not None)), "in.raw", "out"] + configs
+        p = subprocess.run(args, capture_output=True, text=True)
+        if p.returncode != 0:
+            print(f"FAIL {name}: driver exit {p.returncode}: {p.stdout}{p.stderr}")
+            fails += 1
+            continue
+        status = {}
+        for line in p.stdout.splitlines():
+            k, rest = line.split(" ", 1)
+            status[configs[int(k)]] = (int(k), rest)
+        outs = {}
+        for cfg in configs:
+            k, rest = status[cfg]
+            code = int(rest.split()[1])
+            if code == EAW_ERR_ISA:
+                print(f"skip {name} {cfg}: not supported by this CPU")
                 continue
-            if p.returncode != 0:
-                print(f"FAIL {name} {isa}: driver exit {p.returncode}: {p.stdout}{p.stderr}")
+            if code != 0:
+                print(f"FAIL {name} {cfg}: {rest}")
                 fails += 1
                 continue
-            got = np.fromfile("out.raw", "<f4").reshape(3, H, W).astype(np.float64)
+            raw = open(f"out.{k}.raw", "rb").read()
+            outs[cfg] = raw
+            if cfg not in checked:
+                continue
+            got = np.frombuffer(raw, "<f4").reshape(3, H, W).astype(np.float64)
             nf_want = int((~np.isfinite(col)).sum())
-            nf_got = int(p.stdout.split("nonfinite ")[1].split()[0])
+            nf_got = int(rest.split("nonfinite ")[1].split()[0])
             same_nonfinite = np.array_equal(np.isfinite(got), np.isfinite(want))
             both = np.isfinite(got) & np.isfinite(want)
             err = float(np.abs(got - want)[both].max()) if both.any() else 0.0
             ok = err <= tol and same_nonfinite and nf_got == nf_want
-            print(f"{'ok  ' if ok else 'FAIL'} {name:16s} {isa:9s} levels {levels} "
+            print(f"{'ok  ' if ok else 'FAIL'} {name:16s} {cfg:11s} levels {levels} "
                   f"sigma {sc},{sn},{sp}: max|diff| {err:.3g} (tol {tol:.3g}), "
                   f"nonfinite in {nf_got}/{nf_want}, non-finite out "
                   f"{int((~np.isfinite(got)).sum())}/{int((~np.isfinite(want)).sum())}")
             fails += not ok
-        outs = {}
-        for isa, t in same:
-            p, o = run(driver, W, H, levels, sc, sn, sp, nrm, pos, isa, t)
-            if p.returncode == EAW_ERR_ISA:
-                continue
-            if o is None:
-                print(f"FAIL {name} {isa}:{t}: driver exit {p.returncode}")
-                fails += 1
-                continue
-            outs[f"{isa}:{t}"] = o
-        if outs:
-            ref_key, ref = next(iter(outs.items()))
-            differ = [k for k, o in outs.items() if o != ref]
-            print(f"{'ok  ' if not differ else 'FAIL'} {name:16s} identical bytes: "
-                  f"{', '.join(outs)}" + (f"; differ from {ref_key}: {differ}" if differ else ""))
-            fails += bool(differ)
-        if len({k.split(':')[0] for k in outs}) < len(outs) or not outs:
-            pass
+        for g in groups:
+            group = [c for c in g if c in outs]
+            if group:
+                differ = [c for c in group if outs[c] != outs[group[0]]]
+                print(f"{'ok  ' if not differ else 'FAIL'} {name:16s} identical bytes: "
+                      f"{', '.join(group)}" +
+                      (f"; differ from {group[0]}: {differ}" if differ else ""))
+                fails += bool(differ)
     os.remove("in.raw")
     print(f"{fails} failure(s)")
     return 1 if fails else 0

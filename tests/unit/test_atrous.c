@@ -73,7 +73,7 @@ static eaw_params params(eaw_isa isa, int levels, float sc, float sn, float sp)
     p.sigma_color = sc;
     p.sigma_normal = sn;
     p.sigma_position = sp;
-    p.threads = 2;
+    p.threads = 1; /* test_threads covers 1-3 */
     return p;
 }
 
