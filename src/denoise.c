@@ -8,7 +8,10 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "colorspace.h"
+#include "imageio.h"
 #include "json.h"
+#include "preview_out.h"
 
 static double now(void)
 {
@@ -87,6 +90,8 @@ struct eaw_denoise_job {
     eaw_frame frame;
     float *out[3];
     double t0;
+    eaw_image_meta meta; /* of the colour input: kept by the output */
+    eaw_colorspace *cs;  /* --colorspace, or NULL */
 };
 
 void eaw_denoise_job_free(eaw_denoise_job *j)
@@ -96,6 +101,7 @@ void eaw_denoise_job_free(eaw_denoise_job *j)
         free(j->out[i]);
     for (int k = 0; k < EAW_AOV_COUNT; k++)
         eaw_exr_close(j->files[k]);
+    eaw_colorspace_close(j->cs);
     free(j);
 }
 
@@ -124,6 +130,19 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
                 return EAW_ERR_ARG;
             }
     }
+    if (o->output && eaw_image_format_of(o->output) == EAW_FMT_UNKNOWN) {
+        *errfile = o->output;
+        snprintf(err, errlen,
+                 "unknown output format: name the file .exr, .pfm, .hdr, .tif, .tiff or .png");
+        return EAW_ERR_ARG;
+    }
+    if (o->output && o->preview) {
+        eaw_preview_opts po = {o->preview, o->ocio, o->display, o->view, o->preview_compare};
+        *errfile = o->preview;
+        r = eaw_preview_check(&po, err, errlen);
+        if (r != EAW_OK) return r;
+        *errfile = o->input;
+    }
     eaw_denoise_job *j = calloc(1, sizeof *j);
     if (!j) {
         snprintf(err, errlen, "out of memory");
@@ -133,8 +152,12 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
     j->st = st;
     j->t0 = t0;
     eaw_exr **files = j->files;
+    if (o->colorspace && o->output) {
+        r = eaw_colorspace_open(o->ocio, o->colorspace, &j->cs, err, errlen);
+        if (r != EAW_OK) goto fail;
+    }
 
-    r = eaw_exr_open(o->input, o->max_memory, &files[0], err, errlen);
+    r = eaw_image_open(o->input, o->max_memory, &files[0], &j->meta, err, errlen);
     if (r != EAW_OK) goto fail;
     eaw_exr *in = files[0];
     r = eaw_aov_detect(in, &o->ov, &st->map, err, errlen);
@@ -148,7 +171,7 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
     for (int k = 1; k < EAW_AOV_COUNT; k++) {
         if (!o->aov_file[k]) continue;
         *errfile = o->aov_file[k];
-        r = eaw_exr_open(o->aov_file[k], o->max_memory, &files[k], err, errlen);
+        r = eaw_image_open(o->aov_file[k], o->max_memory, &files[k], NULL, err, errlen);
         if (r != EAW_OK) goto fail;
         eaw_aov_ref ref;
         r = eaw_aov_detect_one(files[k], (eaw_aov_kind)k, o->ov.pass[k], &ref, err, errlen);
@@ -172,7 +195,7 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
     eaw_frame *frame = &j->frame;
     frame->width = st->width;
     frame->height = st->height;
-    if (o->output && !o->only_color) {
+    if (o->output && !o->only_color && eaw_image_format_of(o->output) == EAW_FMT_EXR) {
         for (int p = 0; p < in->nparts; p++) {
             r = eaw_exr_load(in, p, NULL, 0, err, errlen);
             if (r != EAW_OK) goto fail;
@@ -210,6 +233,16 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
             r = eaw_exr_load(in, st->map.aov[EAW_AOV_ALPHA].part, names, 1, err, errlen);
             if (r != EAW_OK) goto fail;
         }
+    }
+    if (j->cs) {
+        /* Filtering needs linear radiance; the output goes back to the input's encoding. */
+        size_t npix = (size_t)st->width * (size_t)st->height;
+        float *rgb[3] = {(float *)frame->color[0], (float *)frame->color[1],
+                         (float *)frame->color[2]};
+        r = eaw_colorspace_to_linear(j->cs, rgb, npix, err, errlen);
+        if (r != EAW_OK) goto fail;
+        if (!j->meta.colorspace[0]) /* the output is in that space too: say so */
+            snprintf(j->meta.colorspace, sizeof j->meta.colorspace, "%s", o->colorspace);
     }
     st->t_read = now() - t0;
     st->t_total = now() - t0;
@@ -253,6 +286,19 @@ eaw_result eaw_denoise_write(eaw_denoise_job *j, char *err, size_t errlen, const
     eaw_exr *in = j->files[0];
     eaw_result r = EAW_OK;
     double t2 = now();
+    size_t npix = (size_t)st->width * (size_t)st->height;
+    if (o->preview) {
+        eaw_preview_opts po = {o->preview, o->ocio, o->display, o->view, o->preview_compare};
+        *errfile = o->preview;
+        r = eaw_preview_write(&po, st->width, st->height, j->frame.color,
+                              (const float *const *)j->out, err, errlen);
+        if (r != EAW_OK) return r;
+    }
+    if (j->cs) {
+        *errfile = o->output;
+        r = eaw_colorspace_from_linear(j->cs, j->out, npix, err, errlen);
+        if (r != EAW_OK) return r;
+    }
 
     /* Write: the input's parts with the colour replaced in place, or the colour alone. */
     const eaw_aov_ref *c = &st->map.aov[EAW_AOV_COLOR];
@@ -293,7 +339,19 @@ eaw_result eaw_denoise_write(eaw_denoise_job *j, char *err, size_t errlen, const
         wparts[p].nchannels = m;
     }
     *errfile = o->output;
-    r = eaw_exr_write(o->output, wparts, nw, in, &o->wopts, NULL, 0, err, errlen);
+    const float *alpha = NULL;
+    if (a->part >= 0 && in->parts[a->part].channels[a->chan[0]].data)
+        alpha = in->parts[a->part].channels[a->chan[0]].data;
+    eaw_image_out io = {.parts = wparts,
+                        .nparts = nw,
+                        .src = in,
+                        .wopts = &o->wopts,
+                        .width = st->width,
+                        .height = st->height,
+                        .rgb = {j->out[0], j->out[1], j->out[2]},
+                        .alpha = alpha,
+                        .meta = &j->meta};
+    r = eaw_image_write(o->output, &io, err, errlen);
     if (r != EAW_OK) goto done;
     st->t_write = now() - t2;
 

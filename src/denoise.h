@@ -1,4 +1,4 @@
-/* denoise.h: one frame end to end: read EXR(s), map AOVs, filter, write EXR. */
+/* denoise.h: one frame end to end: read EXR(s) (or PFM/HDR/TIFF/PNG), map AOVs, filter, write. */
 #ifndef EAW_DENOISE_H
 #define EAW_DENOISE_H
 
@@ -23,6 +23,11 @@ typedef struct eaw_denoise_opts {
     int half;          /* write the denoised colour channels as HALF */
     size_t max_memory; /* bytes of decoded data allowed, 0 = no limit */
     FILE *list_out;    /* --list: print parts, channels and the mapping here; decode nothing */
+    /* Formats, colour and previews (imageio.h, colorspace.h, preview_out.h). */
+    const char *preview;               /* --preview PNG/JPEG of the denoised colour, NULL = none */
+    int preview_compare;               /* --preview-compare: noisy | denoised */
+    const char *ocio, *display, *view; /* the preview's OCIO config and view; NULL = defaults */
+    const char *colorspace;            /* --colorspace of the colour input and output, NULL = linear */
 } eaw_denoise_opts;
 
 void eaw_denoise_opts_default(eaw_denoise_opts *o);

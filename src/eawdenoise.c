@@ -12,6 +12,7 @@
 
 #include "denoise.h"
 #include "frames.h"
+#include "imageio.h"
 #include "sequence.h"
 #include "tmpfiles.h"
 
@@ -52,6 +53,18 @@ static void usage(FILE *out)
           "      --half               write the denoised colour as half floats\n"
           "      --only-color         write only the colour (and alpha), not the other passes\n"
           "      --max-memory SIZE    refuse inputs needing more (e.g. 8G; default half of RAM)\n"
+          "                           the output format follows its name: .exr, .pfm, .hdr,\n"
+          "                           .tif, .png (inputs may be any of these too)\n"
+          "\n"
+          "Colour and previews:\n"
+          "      --colorspace NAME    the colour input's space (OCIO name); filtered in the\n"
+          "                           config's scene_linear, written back in NAME\n"
+          "      --preview FILE       a .png/.jpg of the denoised colour through the OCIO view\n"
+          "      --preview-compare    the preview shows noisy | denoised side by side\n"
+          "      --ocio CONFIG        OpenColorIO config (default $OCIO, else built-in sRGB)\n"
+          "      --display NAME, --view NAME   display and view (default: the config's)\n"
+          "      --hdr F, --ldr F, --alb F, --nrm F   Open Image Denoise spellings of INPUT,\n"
+          "                           INPUT with --colorspace sRGB, --albedo-file, --normal-file\n"
           "\n"
           "Sequences (a frame number in the names: #### one # per digit, @, %04d):\n"
           "      --frames SPEC        e.g. 1-240, 1-240x2, 1-240:2, 1-240y2, 1,3,5-9\n"
@@ -143,7 +156,8 @@ static int parse_size(const char *opt, const char *s, size_t *out)
         default:
             mul = -1;
         }
-        if (mul > 0 && end[1] && !(end[1] == 'B' && !end[2]) && !(end[1] == 'i' && end[2] == 'B'))
+        if (mul > 0 && end[1] && !(end[1] == 'B' && !end[2]) &&
+            !(end[1] == 'i' && end[2] == 'B' && !end[3]))
             mul = -1;
     }
     if (errno || end == s || mul < 0 || !(v > 0) || v * mul > 1e18) {
@@ -205,6 +219,18 @@ enum {
     OPT_PIPELINE_DEPTH
 };
 
+/* Formats, colour and previews; numbered apart so that other option blocks cannot collide. */
+enum {
+    OPT_PREVIEW = 1100,
+    OPT_PREVIEW_COMPARE,
+    OPT_OCIO,
+    OPT_DISPLAY,
+    OPT_VIEW,
+    OPT_COLORSPACE,
+    OPT_HDR,
+    OPT_LDR,
+};
+
 static const struct option long_opts[] = {
     {"levels", required_argument, 0, 'l'},
     {"sigma-color", required_argument, 0, OPT_SIGMA_C},
@@ -239,6 +265,18 @@ static const struct option long_opts[] = {
     {"shard", required_argument, 0, OPT_SHARD},
     {"shard-mode", required_argument, 0, OPT_SHARD_MODE},
     {"pipeline-depth", required_argument, 0, OPT_PIPELINE_DEPTH},
+    {"preview", required_argument, 0, OPT_PREVIEW},
+    {"preview-compare", no_argument, 0, OPT_PREVIEW_COMPARE},
+    {"ocio", required_argument, 0, OPT_OCIO},
+    {"display", required_argument, 0, OPT_DISPLAY},
+    {"view", required_argument, 0, OPT_VIEW},
+    {"colorspace", required_argument, 0, OPT_COLORSPACE},
+    {"colourspace", required_argument, 0, OPT_COLORSPACE},
+    /* Open Image Denoise's oidnDenoise spellings (eawdenoise(1), OIDN COMPATIBILITY). */
+    {"hdr", required_argument, 0, OPT_HDR},
+    {"ldr", required_argument, 0, OPT_LDR},
+    {"alb", required_argument, 0, OPT_ALBEDO_FILE},
+    {"nrm", required_argument, 0, OPT_NORMAL_FILE},
     {"help", no_argument, 0, 'h'},
     {"version", no_argument, 0, 'V'},
     {0, 0, 0, 0}};
@@ -283,7 +321,7 @@ static int parse_args(int argc, char **argv, cli *out)
     eaw_denoise_opts o;
     eaw_denoise_opts_default(&o);
     int verbose = 0, quiet = 0, json = 0, list = 0;
-    const char *output = NULL;
+    const char *output = NULL, *oidn_input = NULL; /* --hdr/--ldr FILE */
     memset(out, 0, sizeof *out);
     out->shard_n = 1;
     out->depth = 3;
@@ -422,6 +460,32 @@ static int parse_args(int argc, char **argv, cli *out)
         case OPT_PIPELINE_DEPTH:
             if (!parse_int("--pipeline-depth", optarg, 1, 8, &out->depth)) return EXIT_USAGE;
             break;
+        case OPT_PREVIEW:
+            o.preview = optarg;
+            break;
+        case OPT_PREVIEW_COMPARE:
+            o.preview_compare = 1;
+            break;
+        case OPT_OCIO:
+            o.ocio = optarg;
+            break;
+        case OPT_DISPLAY:
+            o.display = optarg;
+            break;
+        case OPT_VIEW:
+            o.view = optarg;
+            break;
+        case OPT_COLORSPACE:
+            o.colorspace = optarg;
+            break;
+        case OPT_HDR:
+        case OPT_LDR:
+            if (oidn_input)
+                return usage_error("one input at a time; '%s' is extra ('%s' came first)",
+                                   optarg, oidn_input);
+            oidn_input = optarg;
+            if (c == OPT_LDR && !o.colorspace) o.colorspace = "sRGB";
+            break;
         case 'h':
             usage(stdout);
             return EXIT_OK;
@@ -434,10 +498,19 @@ static int parse_args(int argc, char **argv, cli *out)
             return usage_error("unknown option '%s'%s", optname, "");
         }
     }
-    int nin = argc - optind;
+    int nin = argc - optind + (oidn_input != NULL);
     if (nin == 0) return usage_error("no input file%s%s", "", "");
-    if (nin > 1) return usage_error("one input at a time; '%s' is extra%s", argv[optind + 1], "");
-    o.input = argv[optind];
+    if (nin > 1)
+        return usage_error("one input at a time; '%s' is extra%s",
+                           argv[oidn_input ? optind : optind + 1], "");
+    o.input = oidn_input ? oidn_input : argv[optind];
+    if (o.preview_compare && !o.preview)
+        return usage_error("--preview-compare needs --preview FILE.png%s%s", "", "");
+    if (output && !eaw_pattern_has_token(output) &&
+        eaw_image_format_of(output) == EAW_FMT_UNKNOWN)
+        return usage_error("'%s': unknown output format; name it .exr, .pfm, .hdr, .tif, .tiff "
+                           "or .png%s",
+                           output, "");
     if (!list && !output) return usage_error("no output: give -o OUTPUT.exr%s%s", "", "");
     if (list && output) return usage_error("--list writes nothing; drop -o %s%s", output, "");
     o.output = list ? NULL : output;

@@ -465,6 +465,11 @@ static eaw_result decode_part(reader *r, int pi, eaw_part *p, const unsigned cha
                     if (!failed) {
                         char what[64];
                         snprintf(what, sizeof what, "corrupt or truncated data in part %d", pi);
+                        /* OpenEXRCore 3.1.5 answers some corrupt PIZ chunks (bitmap range
+                         * minNonZero > maxNonZero) with OUT_OF_MEMORY; a chunk's buffers are
+                         * small next to the planes already allocated: it is corruption
+                         * (tests/bad-input corrupt_piz.exr). */
+                        if (rv == EXR_ERR_OUT_OF_MEMORY) rv = EXR_ERR_CORRUPT_CHUNK;
                         res = lib_fail(&r->st, rv, 0, what, err, errlen);
                     }
 #pragma omp atomic write

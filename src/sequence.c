@@ -25,8 +25,9 @@ typedef struct job {
     int frame;
     enum job_state state;
     char in[PATHLEN], out[PATHLEN], aov[EAW_AOV_COUNT][PATHLEN];
-    const char *missing; /* the input that does not exist */
-    eaw_denoise_opts o;  /* the sequence's options with this frame's paths */
+    char preview[PATHLEN]; /* --preview of this frame */
+    const char *missing;   /* the input that does not exist */
+    eaw_denoise_opts o;    /* the sequence's options with this frame's paths */
     eaw_denoise_stats st;
     eaw_denoise_job *dj;
     char err[2048];
@@ -108,6 +109,7 @@ typedef struct run {
     const eaw_seq_opts *o;
     eaw_pattern in, out, aov[EAW_AOV_COUNT];
     int aov_pat[EAW_AOV_COUNT]; /* aov_file[k] has a frame token */
+    eaw_pattern preview;        /* --preview, when given */
     eaw_frames frames;
     queue q_read, q_filtered; /* reader -> filter -> writer */
     pthread_mutex_t mu;       /* frames in flight, for the reader to wait on */
@@ -172,6 +174,10 @@ static int job_paths(run *r, job *j)
             snprintf(j->aov[k], PATHLEN, "%s", o->frame.aov_file[k]);
         }
         j->o.aov_file[k] = j->aov[k];
+    }
+    if (o->frame.preview) {
+        if (eaw_pattern_format(&r->preview, j->frame, j->preview, PATHLEN) >= PATHLEN) return 0;
+        j->o.preview = j->preview;
     }
     return 1;
 }
@@ -468,6 +474,17 @@ static eaw_result setup(run *r, char *err, size_t errlen)
         if (e != EAW_OK) return e;
         r->aov_pat[k] = 1;
     }
+    if (o->frame.preview) {
+        if (!eaw_pattern_has_token(o->frame.preview)) {
+            snprintf(err, errlen,
+                     "the preview '%s' has no frame number, so every frame would overwrite it; "
+                     "use a pattern such as preview_####.png",
+                     o->frame.preview);
+            return EAW_ERR_ARG;
+        }
+        e = eaw_pattern_parse(o->frame.preview, &r->preview, err, errlen);
+        if (e != EAW_OK) return e;
+    }
     if (o->frames) {
         e = eaw_frames_parse(o->frames, &r->frames, err, errlen);
         if (e != EAW_OK) return e;
@@ -619,6 +636,7 @@ out:
     eaw_frames_free(&r.frames);
     eaw_pattern_free(&r.in);
     eaw_pattern_free(&r.out);
+    eaw_pattern_free(&r.preview);
     for (int k = 0; k < EAW_AOV_COUNT; k++)
         if (r.aov_pat[k]) eaw_pattern_free(&r.aov[k]);
     return e;

@@ -1,0 +1,70 @@
+/* imageio.h: inputs and outputs of any supported format (EXR, PFM, HDR, TIFF, PNG) by name. */
+#ifndef EAW_IMAGEIO_H
+#define EAW_IMAGEIO_H
+
+#include <stddef.h>
+
+#include "exrio.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum eaw_image_format {
+    EAW_FMT_UNKNOWN = -1,
+    EAW_FMT_EXR = 0, /* OpenEXRCore (exrio.c), every channel and part */
+    EAW_FMT_PFM,     /* our own reader and writer (pfm.c) */
+    EAW_FMT_HDR,     /* Radiance RGBE, through OpenImageIO */
+    EAW_FMT_TIFF,    /* through OpenImageIO (float TIFF out) */
+    EAW_FMT_PNG,     /* through OpenImageIO (8 or 16 bit) */
+    EAW_FMT_JPEG     /* previews only */
+} eaw_image_format;
+
+/* By the file name's extension, case-insensitive (.exr .pfm .hdr .tif .tiff .png .jpg .jpeg). */
+eaw_image_format eaw_image_format_of(const char *path);
+const char *eaw_image_format_name(eaw_image_format f);
+
+/* Colour facts of an input that its output keeps (EXR copies its header attributes itself). */
+typedef struct eaw_image_meta {
+    eaw_image_format format;
+    char colorspace[64];     /* OpenImageIO's oiio:ColorSpace (or the EXR's attribute), "" */
+    int has_chromaticities;  /* EXR chromaticities (or OIIO's "chromaticities" float[8]) */
+    float chromaticities[8]; /* red xy, green xy, blue xy, white xy */
+    int bits;                /* bits per sample of the input (8, 16, 32) */
+} eaw_image_meta;
+
+/* Opens any supported image as an eaw_exr. EXR files (recognised by their magic number,
+ * whatever the name) go through eaw_exr_open and decode lazily with eaw_exr_load. Every other
+ * format is decoded here in full into one part with channels R, G, B (a grey image is copied
+ * to all three) and A when it has alpha, data window at the origin, ctx NULL; eaw_exr_load on it
+ * is a no-op and eaw_exr_close frees it. meta (may be NULL) gets the colour facts.
+ * EAW_ERR_FORMAT with "unknown image format" for a name and content that fit none. */
+eaw_result eaw_image_open(const char *path, size_t max_bytes, eaw_exr **out, eaw_image_meta *meta,
+                          char *err, size_t errlen);
+
+/* What to write. EXR outputs take parts/src/wopts as eaw_exr_write does; other formats take
+ * the colour planes (and alpha, NULL = none; PFM has no alpha). */
+typedef struct eaw_image_out {
+    const eaw_part *parts;
+    int nparts;
+    const eaw_exr *src;
+    const eaw_write_options *wopts;
+    int width, height;
+    const float *rgb[3];
+    const float *alpha;
+    const eaw_image_meta *meta; /* of the colour input, or NULL */
+} eaw_image_out;
+
+/* Writes by path's extension, atomically (temporary + rename). An EXR output whose source is
+ * not an EXR gets meta's colour space (string attribute oiio:ColorSpace) and chromaticities;
+ * OpenImageIO outputs get them as oiio:ColorSpace / chromaticities metadata. */
+eaw_result eaw_image_write(const char *path, const eaw_image_out *img, char *err, size_t errlen);
+
+/* The temporary name of an atomic write of path: "DIR/.BASE.eawtmp-PID-N" (tmpfiles.h). */
+eaw_result eaw_image_tmp_path(const char *path, char *tmp, size_t len);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
