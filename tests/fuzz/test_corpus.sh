@@ -15,7 +15,10 @@ for src in "$ROOT"/tests/fuzz/fuzz_*.c; do
         continue
     fi
     # The CLI target prints usage text; only a crash or sanitizer report matters here.
-    if OMP_NUM_THREADS=1 ./"$t" "$dir"/* >run_$t.log 2>&1; then
+    # Under ASan (make test SANITIZE=1) an allocation above 512 MiB is an error: the regression
+    # files regress-imf-attr-size*.exr made OpenEXR's C++ reader allocate 1.1 and 1.9 GB.
+    if OMP_NUM_THREADS=1 ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}max_allocation_size_mb=512:allocator_may_return_null=0 \
+        ./"$t" "$dir"/* >run_$t.log 2>&1; then
         ok "$t: $n inputs replayed"
     else
         tail -n 30 run_$t.log
