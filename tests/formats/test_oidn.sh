@@ -26,6 +26,6 @@ expect_exit 2 "$EAWDENOISE" --hdr c.pfm --clean_aux -o x.pfm &&
     expect_msg "eawdenoise: unknown option '--clean_aux'; see 'eawdenoise --help'"
 [ -e x.pfm ] && fail "a failed run wrote x.pfm"
 # The man page documents the section this test relies on.
-grep -q '^\.SH "OIDN COMPATIBILITY"' "$ROOT/man/eawdenoise.1" && ok "man page section" ||
+grep -q '^\.SH OIDN COMPATIBILITY$' "$ROOT/man/eawdenoise.1" && ok "man page section" ||
     fail "man/eawdenoise.1 lacks OIDN COMPATIBILITY"
 finish
