@@ -61,4 +61,10 @@ void eaw_params_default(eaw_params *p)
     p->mode = EAW_MODE_LITERAL;
     p->isa = EAW_ISA_AUTO;
     p->threads = 0;
+    p->levels_auto = 0;
+    p->sigma_luminance = 0;
+    p->auto_sigma_normal = 0;
+    p->position_scale = 0;
+    p->variance_estimator = 0;
+    p->no_skip = 0;
 }

@@ -79,6 +79,14 @@ typedef struct eaw_params {
     eaw_mode mode;        /* default EAW_MODE_LITERAL in the library */
     eaw_isa isa;          /* default EAW_ISA_AUTO */
     int threads;          /* 0 = OpenMP default */
+    /* EAW_MODE_AUTO only (auto.c); 0 = chosen automatically (the defaults in eawdenoise(1)). */
+    int levels_auto;         /* 1: stop early when a level changes less than the noise floor;
+                                levels is then the maximum */
+    float sigma_luminance;   /* σ_l of the variance-guided luminance weight */
+    float auto_sigma_normal; /* σ_n of exp(-|N(p)-N(q)|^2/σ_n^2) (not divided by the step) */
+    float position_scale;    /* σ_p = position_scale * step * local pixel footprint */
+    int variance_estimator;  /* without a variance AOV: 1 local moments, 2 tile MAD */
+    int no_skip;             /* 1: evaluate every pixel (for testing the skips) */
 } eaw_params;
 
 void eaw_params_default(eaw_params *p);
@@ -90,9 +98,11 @@ typedef struct eaw_frame {
     const float *color[3];
     const float *normal[3];
     const float *position[3];
-    const float *albedo[3];  /* used by EAW_MODE_AUTO */
-    const float *variance;   /* per-pixel variance of colour luminance, optional */
-    const float *background; /* optional mask: nonzero = no geometry */
+    const float *albedo[3];   /* used by EAW_MODE_AUTO */
+    const float *variance;    /* per-pixel variance of colour luminance, optional */
+    const float *background;  /* optional mask: nonzero = no geometry */
+    const float *emission[3]; /* optional, EAW_MODE_AUTO: noise-free emitted light (Blender Emit
+                                 + Env) in color, passed through unfiltered */
 } eaw_frame;
 
 /* What a run did, for -v and --json. */
@@ -103,6 +113,16 @@ typedef struct eaw_report {
     double seconds_filter;
     float sigma_color, sigma_normal, sigma_position; /* the values used */
     int used_normal, used_position, used_albedo, used_variance;
+    /* EAW_MODE_AUTO only. */
+    int variance_source;         /* 0 none, 1 variance AOV, 2 local moments, 3 tile MAD */
+    float sigma_luminance;       /* σ_l used */
+    float position_footprint;    /* median world distance between neighbouring pixels */
+    long long pixels_background; /* passed through: no geometry */
+    long long pixels_noise_free; /* passed through: zero variance in their 3x3 neighbourhood */
+    long long tiles_skipped;     /* 64-pixel row segments with nothing to filter, summed over
+                                    levels */
+    long long tiles_total;       /* the same segments, filtered or not */
+    int terms_skipped;           /* bit 0 normal, 1 position, 2 albedo: constant AOV, not used */
 } eaw_report;
 
 /* Filter frame->color into out[0..2] (width*height floats each, may not alias the input).

@@ -1,0 +1,12 @@
+# mk/auto.part.mk: tests/bench/auto: literal over an oracle sigma grid against --mode auto on the
+# tracer scenes (needs `make testdata`). `make bench-auto` prints relMSE/SSIM/time tables.
+BENCH_AUTO = $(BUILD)/bench_auto
+BENCH_AUTO_ARGS ?=
+
+$(BENCH_AUTO): tests/bench/auto/bench_auto.c $(LIBA)
+	$(CC) $(CFLAGS_BASE) $(CFLAGS) -o $@ $< $(LIBA) $(LDLIBS_BASE) $(LDLIBS_CXX)
+
+.PHONY: bench-auto
+bench-auto: $(BENCH_AUTO)
+	nice -n 10 $(BENCH_AUTO) --dir $(TESTDATA) $(BENCH_AUTO_ARGS)
+	nice -n 10 $(BENCH_AUTO) --dir $(TESTDATA) --time-1080

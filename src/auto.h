@@ -1,0 +1,64 @@
+/* auto.h: EAW_MODE_AUTO internals: demodulation, variance estimates, automatic parameters. */
+#ifndef EAW_AUTO_H
+#define EAW_AUTO_H
+
+#include <stddef.h>
+
+#include "eaw.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Defaults of the automatic parameters (chosen by tests/bench/auto on the tracer scenes; the
+ * figures are in eawdenoise(1), AUTO MODE). */
+#define EAW_AUTO_SIGMA_L 4.0f     /* σ_l, as in SVGF (Schied et al. 2017, sec. 4.3) */
+#define EAW_AUTO_SIGMA_N 0.25f    /* σ_n on |N(p)-N(q)| */
+#define EAW_AUTO_POS_SCALE 2.0f   /* σ_p in units of step x pixel footprint */
+#define EAW_AUTO_ALBEDO_EPS 0.01f /* albedo floor of the demodulation */
+#define EAW_AUTO_TILE 64          /* pixels per row segment for the tile skip */
+#define EAW_AUTO_LEVEL_TAU 0.01   /* levels_auto: stop below this share of the input's noise power \
+                                   */
+
+/* Rec. 709 luminance, the ℓ of the variance-guided weight. */
+static inline float eaw_luma(float r, float g, float b)
+{
+    return 0.2126f * r + 0.7152f * g + 0.0722f * b;
+}
+
+/* EAW_MODE_AUTO behind eaw_filter (arguments already checked there). */
+eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const eaw_params *params,
+                           eaw_report *report);
+
+/* Demodulation factor of one albedo sample: max(a, EAW_AUTO_ALBEDO_EPS). Illumination is
+ * colour / factor, and the result is multiplied back by the same factor, so a constant
+ * illumination round-trips exactly wherever the filter leaves it constant. */
+static inline float eaw_demod_factor(float a)
+{
+    return a >= EAW_AUTO_ALBEDO_EPS ? a : EAW_AUTO_ALBEDO_EPS; /* NaN -> eps too */
+}
+
+/* Per-pixel variance of lum[] from local moments: a 5x5 window whose pixels are weighted by
+ * valid[q] (0/1) and the guide similarity wg (NULL = 1), with the unbiased correction of
+ * weighted samples. Pixels with valid 0 get 0. */
+void eaw_auto_var_moments(const float *lum, const float *valid, const float *const normal[3],
+                          const float *const position[3], const float *ipfoot, int width,
+                          int height, int threads, float *var);
+
+/* Per-pixel variance from the finest B3 wavelet detail of lum[]: per 16x16 tile, the robust
+ * sigma MAD/0.6745 of the detail over valid pixels, corrected for the detail's gain on white
+ * noise (Donoho & Johnstone 1994). */
+void eaw_auto_var_mad(const float *lum, const float *valid, int width, int height, int threads,
+                      float *var);
+
+/* 1 / footprint^2 per pixel, where the footprint is the world distance to the nearest
+ * neighbour along x, the same along y, the larger of the two (so a silhouette, where one side
+ * jumps, does not count). Returns the median footprint over valid pixels (0 if none). */
+float eaw_auto_footprint(const float *const position[3], const float *valid, int width, int height,
+                         int threads, float *ipfoot);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,204 @@
+/* auto_estimate.c: the per-pixel noise variance and position footprint that EAW_MODE_AUTO derives
+ * from the frame itself. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "auto.h"
+
+static int cmp_float(const void *a, const void *b)
+{
+    float x = *(const float *)a, y = *(const float *)b;
+    return (x > y) - (x < y);
+}
+
+/* Median of v[0..n) (reorders v); 0 for n = 0. */
+static float median(float *v, size_t n)
+{
+    if (!n) return 0;
+    qsort(v, n, sizeof *v, cmp_float);
+    return n % 2 ? v[n / 2] : 0.5f * (v[n / 2 - 1] + v[n / 2]);
+}
+
+static float dist3(const float *const p[3], size_t a, size_t b)
+{
+    float dx = p[0][a] - p[0][b], dy = p[1][a] - p[1][b], dz = p[2][a] - p[2][b];
+    return sqrtf(dx * dx + dy * dy + dz * dz);
+}
+
+float eaw_auto_footprint(const float *const position[3], const float *valid, int width, int height,
+                         int threads, float *ipfoot)
+{
+    const size_t n = (size_t)width * (size_t)height;
+    /* First the raw footprint (-1 = none), then the median, then the clamped inverse square. */
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (int y = 0; y < height; y++) {
+        for (int x = 0; x < width; x++) {
+            size_t p = (size_t)y * width + x;
+            float fx = INFINITY, fy = INFINITY;
+            if (valid[p]) {
+                if (x > 0 && valid[p - 1]) fx = fminf(fx, dist3(position, p, p - 1));
+                if (x + 1 < width && valid[p + 1]) fx = fminf(fx, dist3(position, p, p + 1));
+                if (y > 0 && valid[p - width]) fy = fminf(fy, dist3(position, p, p - width));
+                if (y + 1 < height && valid[p + width])
+                    fy = fminf(fy, dist3(position, p, p + width));
+            }
+            float f = isinf(fx) ? fy : isinf(fy) ? fx : fmaxf(fx, fy);
+            ipfoot[p] = isfinite(f) ? f : -1.0f;
+        }
+    }
+    size_t m = 0;
+    float *tmp = malloc((n ? n : 1) * sizeof *tmp);
+    float med = 0;
+    if (tmp) {
+        for (size_t i = 0; i < n; i++)
+            if (ipfoot[i] > 0) tmp[m++] = ipfoot[i];
+        med = median(tmp, m);
+        free(tmp);
+    }
+    /* A pixel whose neighbours sit on the same spot (or that has none) takes the median: a zero
+     * footprint would make every other surface point infinitely far. */
+    float lo = 1e-3f * med;
+    for (size_t i = 0; i < n; i++) {
+        float f = ipfoot[i];
+        if (!(f > lo)) f = med;
+        ipfoot[i] = f > 0 ? 1.0f / (f * f) : 0.0f;
+    }
+    return med;
+}
+
+/* Guide similarity used by the local-moments window: the filter's own normal and position
+ * weights at step 1 with the default sigmas. */
+static float guide_weight(const float *const normal[3], const float *const position[3],
+                          const float *ipfoot, size_t p, size_t q)
+{
+    float e = 0;
+    if (normal) {
+        for (int c = 0; c < 3; c++) {
+            float d = normal[c][p] - normal[c][q];
+            e += d * d / (EAW_AUTO_SIGMA_N * EAW_AUTO_SIGMA_N);
+        }
+    }
+    if (position) {
+        float d2 = 0;
+        for (int c = 0; c < 3; c++) {
+            float d = position[c][p] - position[c][q];
+            d2 += d * d;
+        }
+        e += d2 * ipfoot[p] / (EAW_AUTO_POS_SCALE * EAW_AUTO_POS_SCALE);
+    }
+    return expf(-e);
+}
+
+void eaw_auto_var_moments(const float *lum, const float *valid, const float *const normal[3],
+                          const float *const position[3], const float *ipfoot, int width,
+                          int height, int threads, float *var)
+{
+    const int r = 2;
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (int y = 0; y < height; y++) {
+        for (int x = 0; x < width; x++) {
+            size_t p = (size_t)y * width + x;
+            if (!valid[p]) {
+                var[p] = 0;
+                continue;
+            }
+            /* Shifted by the centre value so that large means lose no precision. */
+            double sw = 0, sw2 = 0, s1 = 0, s2 = 0, c = lum[p];
+            for (int dy = -r; dy <= r; dy++) {
+                int qy = y + dy;
+                if (qy < 0 || qy >= height) continue;
+                for (int dx = -r; dx <= r; dx++) {
+                    int qx = x + dx;
+                    if (qx < 0 || qx >= width) continue;
+                    size_t q = (size_t)qy * width + qx;
+                    if (!valid[q]) continue;
+                    double w = guide_weight(normal, position, ipfoot, p, q);
+                    double d = lum[q] - c;
+                    sw += w;
+                    sw2 += w * w;
+                    s1 += w * d;
+                    s2 += w * d * d;
+                }
+            }
+            /* Unbiased weighted variance: divide by sw - sw2/sw (reliability weights). */
+            double den = sw - sw2 / sw;
+            double m = s1 / sw;
+            var[p] = den > 1e-6 ? (float)fmax(0.0, (s2 - sw * m * m) / den) : 0.0f;
+        }
+    }
+}
+
+/* Gain of x - B3(x) on unit white noise: 1 - 2 h(0,0) + sum h^2, h(0,0) = (3/8)^2 and
+ * sum h^2 = (sum k^2)^2 = (35/128)^2. */
+#define DETAIL_GAIN (1.0 - 2.0 * 0.140625 + (35.0 / 128) * (35.0 / 128))
+
+void eaw_auto_var_mad(const float *lum, const float *valid, int width, int height, int threads,
+                      float *var)
+{
+    static const float k[5] = {1.0f / 16, 1.0f / 4, 3.0f / 8, 1.0f / 4, 1.0f / 16};
+    const size_t n = (size_t)width * (size_t)height;
+    float *det = malloc((n ? n : 1) * sizeof *det);
+    if (!det) {
+        memset(var, 0, n * sizeof *var);
+        return;
+    }
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (int y = 0; y < height; y++) {
+        for (int x = 0; x < width; x++) {
+            size_t p = (size_t)y * width + x;
+            det[p] = NAN;
+            if (!valid[p]) continue;
+            /* Interior pixels only: at a border or next to invalid pixels the gain differs. */
+            if (x < 2 || y < 2 || x + 2 >= width || y + 2 >= height) continue;
+            float s = 0;
+            int ok = 1;
+            for (int dy = -2; dy <= 2 && ok; dy++)
+                for (int dx = -2; dx <= 2; dx++) {
+                    size_t q = (size_t)(y + dy) * width + (x + dx);
+                    if (!valid[q]) {
+                        ok = 0;
+                        break;
+                    }
+                    s += k[dx + 2] * k[dy + 2] * lum[q];
+                }
+            if (ok) det[p] = fabsf(lum[p] - s);
+        }
+    }
+    const int T = 16;
+    int tw = (width + T - 1) / T, th = (height + T - 1) / T;
+    float *tile = malloc((size_t)tw * th * sizeof *tile);
+    float *all = malloc((n ? n : 1) * sizeof *all);
+    if (!tile || !all) {
+        memset(var, 0, n * sizeof *var);
+        free(tile);
+        free(all);
+        free(det);
+        return;
+    }
+    size_t na = 0;
+    for (size_t i = 0; i < n; i++)
+        if (!isnan(det[i])) all[na++] = det[i];
+    float gmed = median(all, na);
+    const double scale = 1.0 / (0.6745 * 0.6745 * DETAIL_GAIN);
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (int t = 0; t < tw * th; t++) {
+        float buf[16 * 16];
+        int m = 0, ty = t / tw, tx = t % tw;
+        for (int y = ty * T; y < ty * T + T && y < height; y++)
+            for (int x = tx * T; x < tx * T + T && x < width; x++) {
+                float d = det[(size_t)y * width + x];
+                if (!isnan(d)) buf[m++] = d;
+            }
+        float med = m >= 16 ? median(buf, (size_t)m) : gmed;
+        tile[t] = (float)(med * med * scale);
+    }
+    for (int y = 0; y < height; y++)
+        for (int x = 0; x < width; x++) {
+            size_t p = (size_t)y * width + x;
+            var[p] = valid[p] ? tile[(y / T) * tw + x / T] : 0.0f;
+        }
+    free(tile);
+    free(all);
+    free(det);
+}

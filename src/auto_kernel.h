@@ -1,0 +1,175 @@
+/* auto_kernel.h: one level of the variance-guided à-trous filter (SVGF, Schied et al. 2017, eq.
+ * 1-5), written once and compiled per instruction set by auto_kernel*.c. */
+#ifndef EAW_AUTO_KERNEL_H
+#define EAW_AUTO_KERNEL_H
+
+#include <stdint.h>
+#include <string.h>
+
+#include "auto.h"
+
+/* Everything one level reads and writes; planes are width*height floats. */
+typedef struct eaw_auto_level {
+    int width, height, step, threads;
+    const float *in[3];         /* demodulated colour of this level (0 where invalid) */
+    const float *lum;           /* its luminance */
+    const float *var;           /* its luminance variance */
+    const float *ilden;         /* 1 / (σ_l sqrt(g3x3(var)) + ε); 0 = luminance term off */
+    const float *valid;         /* 1 = may be a neighbour, 0 = never (background, non-finite) */
+    const float *centre;        /* centre tap weight factor: 1, or 0 for a colour to repair */
+    const unsigned char *fixed; /* 1 = passed through unchanged (never filtered) */
+    const float *normal[3];     /* NULL = term off */
+    const float *position[3];   /* NULL = term off */
+    const float *ipfoot;        /* 1/footprint^2 per pixel (position term) */
+    float inv_sn2;              /* 1/σ_n^2 */
+    float inv_sp2;              /* 1/(position_scale * step)^2 */
+    const unsigned char *tile_active; /* per row, per EAW_AUTO_TILE segment; NULL = all */
+    float *out[3];
+    float *out_var;
+} eaw_auto_level;
+
+typedef long long (*eaw_auto_level_fn)(const eaw_auto_level *L);
+
+long long eaw_auto_level_scalar(const eaw_auto_level *L);
+long long eaw_auto_level_avx2(const eaw_auto_level *L);
+long long eaw_auto_level_avx512(const eaw_auto_level *L);
+
+#ifdef EAW_AUTO_KERNEL_IMPL
+
+/* exp(-e) for e >= 0, in float: 2^n by the exponent bits, 2^f (f in (-1,0]) by a degree-7
+ * Taylor polynomial of exp(f ln 2) (relative error < 2e-6). Plain arithmetic, so the loops
+ * that call it vectorise, and the result is the same wherever it is computed. */
+static inline float kexp_neg(float e)
+{
+    e = e < 87.0f ? e : 87.0f;
+    float t = -e * 1.44269504f;
+    int n = (int)t; /* toward zero: f = t - n in (-1, 0] */
+    float g = (t - (float)n) * 0.693147181f;
+    float p = 1.0f / 5040;
+    p = p * g + 1.0f / 720;
+    p = p * g + 1.0f / 120;
+    p = p * g + 1.0f / 24;
+    p = p * g + 1.0f / 6;
+    p = p * g + 0.5f;
+    p = p * g + 1.0f;
+    p = p * g + 1.0f;
+    union {
+        int32_t i;
+        float f;
+    } u;
+    u.i = (n + 127) << 23;
+    return p * u.f;
+}
+
+/* B3-spline taps (Dammertz et al. 2010, sec. 3). */
+static const float kb3f[5] = {1.0f / 16, 1.0f / 4, 3.0f / 8, 1.0f / 4, 1.0f / 16};
+
+/* One row segment [x0, x1) of row y. Flags are compile-time constants after inlining. */
+static inline void seg(const eaw_auto_level *L, int y, int x0, int x1, int use_n, int use_p)
+{
+    enum { T = EAW_AUTO_TILE };
+    const int w = L->width, h = L->height, s = L->step;
+    float sw[T], s0[T], s1[T], s2[T], sv[T];
+    const size_t row = (size_t)y * w;
+    const float hc = kb3f[2] * kb3f[2];
+    for (int x = x0; x < x1; x++) {
+        size_t p = row + x;
+        float wc = hc * L->centre[p];
+        int i = x - x0;
+        sw[i] = wc;
+        s0[i] = wc * L->in[0][p];
+        s1[i] = wc * L->in[1][p];
+        s2[i] = wc * L->in[2][p];
+        sv[i] = wc * wc * L->var[p];
+    }
+    const float *lum = L->lum, *ild = L->ilden, *val = L->valid, *ipf = L->ipfoot;
+    const float *c0 = L->in[0], *c1 = L->in[1], *c2 = L->in[2], *var = L->var;
+    const float *n0 = L->normal[0], *n1 = L->normal[1], *n2 = L->normal[2];
+    const float *p0 = L->position[0], *p1 = L->position[1], *p2 = L->position[2];
+    const float isn = L->inv_sn2, isp = L->inv_sp2;
+    for (int dy = -2; dy <= 2; dy++) {
+        int qy = y + dy * s;
+        if (qy < 0 || qy >= h) continue;
+        for (int dx = -2; dx <= 2; dx++) {
+            if (!dx && !dy) continue;
+            const float hw = kb3f[dx + 2] * kb3f[dy + 2];
+            const long off = (long)dy * s * w + (long)dx * s;
+            int xa = x0, xb = x1;
+            if (dx < 0 && xa < -dx * s) xa = -dx * s;
+            if (dx > 0 && xb > w - dx * s) xb = w - dx * s;
+#pragma omp simd
+            for (int x = xa; x < xb; x++) {
+                size_t p = row + x, q = (size_t)((long)p + off);
+                int i = x - x0;
+                float dl = lum[p] - lum[q];
+                float e = (dl < 0 ? -dl : dl) * ild[p];
+                if (use_n) {
+                    float a = n0[p] - n0[q], b = n1[p] - n1[q], c = n2[p] - n2[q];
+                    e += (a * a + b * b + c * c) * isn;
+                }
+                if (use_p) {
+                    float a = p0[p] - p0[q], b = p1[p] - p1[q], c = p2[p] - p2[q];
+                    e += (a * a + b * b + c * c) * isp * ipf[p];
+                }
+                float wt = hw * val[q] * kexp_neg(e);
+                sw[i] += wt;
+                s0[i] += wt * c0[q];
+                s1[i] += wt * c1[q];
+                s2[i] += wt * c2[q];
+                sv[i] += wt * wt * var[q];
+            }
+        }
+    }
+    for (int x = x0; x < x1; x++) {
+        size_t p = row + x;
+        int i = x - x0;
+        if (sw[i] > 0 && !L->fixed[p]) {
+            float inv = 1.0f / sw[i];
+            L->out[0][p] = s0[i] * inv;
+            L->out[1][p] = s1[i] * inv;
+            L->out[2][p] = s2[i] * inv;
+            L->out_var[p] = sv[i] * inv * inv;
+        } else {
+            L->out[0][p] = L->in[0][p];
+            L->out[1][p] = L->in[1][p];
+            L->out[2][p] = L->in[2][p];
+            L->out_var[p] = L->var[p];
+        }
+    }
+}
+
+/* Runs the level; returns how many row segments were passed through untouched. */
+static long long level_impl(const eaw_auto_level *L)
+{
+    enum { T = EAW_AUTO_TILE };
+    const int w = L->width, ntile = (w + T - 1) / T;
+    const int use_n = L->normal[0] != NULL, use_p = L->position[0] != NULL;
+    long long skipped = 0;
+#pragma omp parallel for num_threads(L->threads) schedule(static) reduction(+ : skipped)
+    for (int y = 0; y < L->height; y++) {
+        for (int t = 0; t < ntile; t++) {
+            int x0 = t * T, x1 = x0 + T < w ? x0 + T : w;
+            if (L->tile_active && !L->tile_active[(size_t)y * ntile + t]) {
+                size_t p = (size_t)y * w + x0, k = (size_t)(x1 - x0);
+                for (int c = 0; c < 3; c++)
+                    memcpy(L->out[c] + p, L->in[c] + p, k * sizeof(float));
+                memcpy(L->out_var + p, L->var + p, k * sizeof(float));
+                skipped++;
+                continue;
+            }
+            if (use_n && use_p)
+                seg(L, y, x0, x1, 1, 1);
+            else if (use_n)
+                seg(L, y, x0, x1, 1, 0);
+            else if (use_p)
+                seg(L, y, x0, x1, 0, 1);
+            else
+                seg(L, y, x0, x1, 0, 0);
+        }
+    }
+    return skipped;
+}
+
+#endif /* EAW_AUTO_KERNEL_IMPL */
+
+#endif

@@ -1,0 +1,297 @@
+/* bench_auto.c: literal mode over an oracle sigma grid against auto mode, on the tracer scenes:
+ * relMSE and SSIM against the references, and filter times. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "auto.h"
+#include "eaw.h"
+#include "exrio.h"
+#include "metrics.h"
+
+#define L "ViewLayer."
+
+typedef struct img {
+    int w, h;
+    eaw_exr *f;
+    const float *col[3], *nrm[3], *pos[3], *alb[3], *var, *depth, *emit[3], *env[3];
+    float *bg, *emi[3];
+} img;
+
+static const float *chan(eaw_exr *f, const char *name)
+{
+    const char *names[1] = {name};
+    char err[256];
+    if (eaw_exr_load(f, 0, names, 1, err, sizeof err) != EAW_OK) return NULL;
+    int i = eaw_exr_find(&f->parts[0], name);
+    return i < 0 ? NULL : f->parts[0].channels[i].data;
+}
+
+static void chan3(eaw_exr *f, const char *pass, const char *sfx, const float *out[3])
+{
+    for (int c = 0; c < 3; c++) {
+        char n[128];
+        snprintf(n, sizeof n, L "%s.%c", pass, sfx[c]);
+        out[c] = chan(f, n);
+    }
+}
+
+static int load(const char *path, img *m, int aovs)
+{
+    char err[256];
+    memset(m, 0, sizeof *m);
+    if (eaw_exr_open(path, 0, &m->f, err, sizeof err) != EAW_OK) {
+        fprintf(stderr, "bench_auto: %s: %s\n", path, err);
+        return 0;
+    }
+    m->w = m->f->parts[0].width;
+    m->h = m->f->parts[0].height;
+    chan3(m->f, "Combined", "RGB", m->col);
+    if (!m->col[0]) return 0;
+    if (!aovs) return 1;
+    chan3(m->f, "Normal", "XYZ", m->nrm);
+    chan3(m->f, "Position", "XYZ", m->pos);
+    chan3(m->f, "Denoising Albedo", "RGB", m->alb);
+    m->var = chan(m->f, L "Variance.V");
+    chan3(m->f, "Emit", "RGB", m->emit);
+    chan3(m->f, "Env", "RGB", m->env);
+    m->depth = chan(m->f, L "Depth.Z");
+    size_t n = (size_t)m->w * m->h;
+    if (m->depth) {
+        m->bg = malloc(n * sizeof(float));
+        for (size_t i = 0; i < n; i++)
+            m->bg[i] = m->depth[i] >= 1e9f;
+    }
+    for (int c = 0; c < 3 && m->emit[0] && m->env[0]; c++) {
+        m->emi[c] = malloc(n * sizeof(float));
+        for (size_t i = 0; i < n; i++)
+            m->emi[c][i] = m->emit[c][i] + m->env[c][i];
+    }
+    return 1;
+}
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static void frame_of(const img *m, eaw_frame *fr, int with_albedo)
+{
+    memset(fr, 0, sizeof *fr);
+    fr->width = m->w;
+    fr->height = m->h;
+    for (int c = 0; c < 3; c++) {
+        fr->color[c] = m->col[c];
+        fr->normal[c] = m->nrm[c];
+        fr->position[c] = m->pos[c];
+        if (with_albedo) fr->albedo[c] = m->alb[c];
+        fr->emission[c] = m->emi[c];
+    }
+    fr->variance = m->var;
+    fr->background = m->bg;
+}
+
+static void metrics(const img *ref, const float *const t[3], double *rel, double *ssim)
+{
+    eaw_metrics_opts o;
+    eaw_metrics_opts_default(&o);
+    o.ssim = 1;
+    eaw_metrics mm;
+    eaw_metrics_compute(ref->col, t, 3, ref->w, ref->h, NULL, NULL, &o, &mm);
+    *rel = mm.relmse;
+    *ssim = mm.ssim;
+}
+
+/* Runs the filter `reps` times (best time kept); returns 0 on failure. */
+static int run(const eaw_frame *fr, const eaw_params *p, float *out[3], eaw_report *rep, int reps,
+               double *secs)
+{
+    *secs = INFINITY;
+    for (int r = 0; r < reps; r++) {
+        double t0 = now_s();
+        eaw_result e = eaw_filter(fr, out, p, rep);
+        double t = now_s() - t0;
+        if (e != EAW_OK) {
+            fprintf(stderr, "bench_auto: filter: %s\n", eaw_result_string(e));
+            return 0;
+        }
+        if (t < *secs) *secs = t;
+    }
+    return 1;
+}
+
+/* Auto-mode variants from "key=value,key=value" (levels, sl, sn, kp, est, lauto, noalb, noskip). */
+static void apply_variant(const char *v, eaw_params *p, int *noalb)
+{
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", v);
+    char *sv = NULL;
+    for (char *tok = strtok_r(buf, ",", &sv); tok; tok = strtok_r(NULL, ",", &sv)) {
+        char *eq = strchr(tok, '=');
+        if (!eq) continue;
+        *eq = 0;
+        double x = atof(eq + 1);
+        if (!strcmp(tok, "levels")) p->levels = (int)x;
+        if (!strcmp(tok, "sl")) p->sigma_luminance = (float)x;
+        if (!strcmp(tok, "sn")) p->auto_sigma_normal = (float)x;
+        if (!strcmp(tok, "kp")) p->position_scale = (float)x;
+        if (!strcmp(tok, "est")) p->variance_estimator = (int)x;
+        if (!strcmp(tok, "lauto")) p->levels_auto = (int)x;
+        if (!strcmp(tok, "noalb")) *noalb = (int)x;
+        if (!strcmp(tok, "noskip")) p->no_skip = (int)x;
+    }
+}
+
+int main(int argc, char **argv)
+{
+    const char *dir = "testdata";
+    const char *scenes = "box,atrium,shadows,sky,glossy";
+    const char *spps = "1,4,16";
+    const char *variants[16] = {""};
+    int nvar = 1, grid = 1, time1080 = 0, given = 0;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--dir") && i + 1 < argc)
+            dir = argv[++i];
+        else if (!strcmp(argv[i], "--scenes") && i + 1 < argc)
+            scenes = argv[++i];
+        else if (!strcmp(argv[i], "--spp") && i + 1 < argc)
+            spps = argv[++i];
+        else if (!strcmp(argv[i], "--variant") && i + 1 < argc && nvar < 16) {
+            if (!given++) nvar = 0;
+            variants[nvar++] = argv[++i];
+        } else if (!strcmp(argv[i], "--no-grid"))
+            grid = 0;
+        else if (!strcmp(argv[i], "--time-1080"))
+            time1080 = 1;
+        else {
+            fprintf(stderr, "usage: bench_auto [--dir D] [--scenes a,b] [--spp 1,4,16] "
+                            "[--variant k=v,...]... [--no-grid] [--time-1080]\n");
+            return 2;
+        }
+    }
+    if (time1080) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/atrium_1080p_4spp.exr", dir);
+        img m;
+        if (!load(path, &m, 1)) return 1;
+        size_t n = (size_t)m.w * m.h;
+        float *o[3] = {malloc(n * 4), malloc(n * 4), malloc(n * 4)};
+        eaw_frame fr;
+        frame_of(&m, &fr, 1);
+        printf("1080p timing (%dx%d, 5 levels, best of 3)\n", m.w, m.h);
+        eaw_params p;
+        eaw_report rep;
+        double t;
+        eaw_params_default(&p);
+        p.sigma_color = 0.5f;
+        p.sigma_position = 0.25f;
+        p.sigma_normal = 0.3f;
+        if (!run(&fr, &p, o, &rep, 3, &t)) return 1;
+        printf("  literal  %-8s %.3f s\n", eaw_isa_name(rep.isa_used), t);
+        double tl = t;
+        for (int v = 0; v < nvar; v++) {
+            eaw_params_default(&p);
+            p.mode = EAW_MODE_AUTO;
+            int noalb = 0;
+            apply_variant(variants[v], &p, &noalb);
+            frame_of(&m, &fr, !noalb);
+            if (!run(&fr, &p, o, &rep, 3, &t)) return 1;
+            printf("  auto     %-8s %.3f s  (%.2fx literal) levels_run %d  [%s]\n",
+                   eaw_isa_name(rep.isa_used), t, t / tl, rep.levels_run, variants[v]);
+        }
+        return 0;
+    }
+
+    printf("%-8s %4s %10s %10s %10s %8s %8s  %s\n", "scene", "spp", "input", "lit.best", "auto",
+           "auto/in", "auto/lit", "SSIM in/lit/auto, literal best sigmas; auto variant");
+    double lsum[64] = {0}, asum[16][64] = {{0}};
+    int cnt[64] = {0};
+    char sc[512], sp[64];
+    snprintf(sc, sizeof sc, "%s", scenes);
+    char *ssv = NULL;
+    for (char *s = strtok_r(sc, ",", &ssv); s; s = strtok_r(NULL, ",", &ssv)) {
+        char scene[64];
+        snprintf(scene, sizeof scene, "%s", s);
+        char path[512];
+        snprintf(path, sizeof path, "%s/%s_ref.exr", dir, scene);
+        img ref;
+        if (!load(path, &ref, 0)) return 1;
+        snprintf(sp, sizeof sp, "%s", spps);
+        int k = 0;
+        for (char *q = sp; *q;) {
+            int spp = atoi(q);
+            while (*q && *q != ',')
+                q++;
+            if (*q) q++;
+            snprintf(path, sizeof path, "%s/%s_%dspp.exr", dir, scene, spp);
+            img m;
+            if (!load(path, &m, 1)) return 1;
+            size_t n = (size_t)m.w * m.h;
+            float *o[3] = {malloc(n * 4), malloc(n * 4), malloc(n * 4)};
+            double rin, sin;
+            metrics(&ref, m.col, &rin, &sin);
+            eaw_frame fr;
+            eaw_report rep;
+            eaw_params p;
+            double t, best = INFINITY, bssim = NAN, bc = 0, bn = 0, bp = 0;
+            if (grid) {
+                static const float gc[] = {0.05f, 0.15f, 0.5f, 1.5f, 5.0f};
+                static const float gn[] = {0.1f, 0.5f, INFINITY};
+                static const float gp[] = {0.1f, 0.5f, INFINITY};
+                frame_of(&m, &fr, 0);
+                for (int a = 0; a < 5; a++)
+                    for (int b = 0; b < 3; b++)
+                        for (int c = 0; c < 3; c++) {
+                            eaw_params_default(&p);
+                            p.sigma_color = gc[a];
+                            p.sigma_normal = gn[b];
+                            p.sigma_position = gp[c];
+                            if (!run(&fr, &p, o, &rep, 1, &t)) return 1;
+                            double r, ss;
+                            metrics(&ref, (const float *const *)o, &r, &ss);
+                            if (r < best) best = r, bssim = ss, bc = gc[a], bn = gn[b], bp = gp[c];
+                        }
+            }
+            for (int v = 0; v < nvar; v++) {
+                eaw_params_default(&p);
+                p.mode = EAW_MODE_AUTO;
+                int noalb = 0;
+                apply_variant(variants[v], &p, &noalb);
+                frame_of(&m, &fr, !noalb);
+                if (!run(&fr, &p, o, &rep, 1, &t)) return 1;
+                double r, ss;
+                metrics(&ref, (const float *const *)o, &r, &ss);
+                printf("%-8s %4d %10.5f %10.5f %10.5f %8.3f %8.3f  %.3f/%.3f/%.3f c%g n%g p%g; "
+                       "[%s] L%d %.3fs\n",
+                       scene, spp, rin, best, r, r / rin, r / best, sin, bssim, ss, bc, bn, bp,
+                       variants[v], rep.levels_run, t);
+                asum[v][k] += log(r);
+            }
+            lsum[k] += log(best);
+            cnt[k]++;
+            k++;
+            for (int c = 0; c < 3; c++)
+                free(o[c]);
+            free(m.bg);
+            eaw_exr_close(m.f);
+        }
+        eaw_exr_close(ref.f);
+    }
+    snprintf(sp, sizeof sp, "%s", spps);
+    int k = 0;
+    for (char *q = sp; *q; k++) {
+        int spp = atoi(q);
+        while (*q && *q != ',')
+            q++;
+        if (*q) q++;
+        for (int v = 0; v < nvar; v++)
+            printf("geomean %2d spp: literal best %.5f, auto %.5f, auto/literal %.3f  [%s]\n", spp,
+                   exp(lsum[k] / cnt[k]), exp(asum[v][k] / cnt[k]),
+                   exp((asum[v][k] - lsum[k]) / cnt[k]), variants[v]);
+    }
+    return 0;
+}
