@@ -9,7 +9,7 @@ typedef __m256 vf;
 #define V_FMA(a, b, c) _mm256_fmadd_ps((a), (b), (c))
 #define V_FNMA(a, b, c) _mm256_fnmadd_ps((a), (b), (c))
 #define V_MAX(a, c) _mm256_max_ps((a), (c)) /* returns c where a is NaN */
-#define V_ROUND(t) _mm256_round_ps((t), _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)
+#define V_FLOOR(t) _mm256_floor_ps(t)
 /* p * 2^n through the exponent field: (n + 127) << 23 is 2^n, and 0.0 for n = -127. */
 #define V_SCALE(p, n)                                                                              \
     ((p)*_mm256_castsi256_ps(                                                                      \

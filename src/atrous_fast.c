@@ -4,8 +4,9 @@
  * The algorithm (same result semantics as the reference loop in atrous.c):
  * - planar rows; per tap one exponential: w = h w_c w_n w_p = 2^t with
  *   t = log2 h - log2(e) (|dc|^2/σ_c^2 + |dn|^2/(s^2 σ_n^2) + |dp|^2/σ_p^2), evaluated by
- *   vexp2 in atrous_kernel.h (range reduction to [-1/2, 1/2], degree-5 polynomial; relative
- *   error <= 3e-7 against exp over [-87, 0], tested in tests/unit/test_atrous_fast.c);
+ *   vexp2 in atrous_kernel.h (2^floor(t) times a degree-5 polynomial for 2^(t - floor(t));
+ *   relative error <= 2.4e-7 against 2^t for t in [-125.5, 0], i.e. exp over [-87, 0],
+ *   tested in tests/unit/test_atrous_fast.c);
  * - w(p, q) = w(q, p): each pair's weight is evaluated once and used for both pixels (a
  *   ring of weight rows per thread, see atrous_kernel.h), so 12 exponentials per pixel;
  * - the centre pixel's 9 values stay in registers over the taps; interior vectors run
@@ -53,7 +54,13 @@ static inline vf v_max(vf a, vf c)
 #define V_MAX(a, c) v_max((a), (c))
 /* 1.5 * 2^23: adding it rounds to an integer (ties to even) for |t| < 2^22. */
 #define ROUND_MAGIC 12582912.0f
-#define V_ROUND(t) (((t) + V_SET1(ROUND_MAGIC)) - V_SET1(ROUND_MAGIC))
+static inline vf v_floor(vf t)
+{
+    vf r = (t + V_SET1(ROUND_MAGIC)) - V_SET1(ROUND_MAGIC); /* nearest */
+    vi up = r > t;                                          /* then one less */
+    return r - (vf)(up & (vi)V_SET1(1.0f));
+}
+#define V_FLOOR(t) v_floor(t)
 static inline vf v_scale(vf p, vf n)
 {
     /* bits(n + M) - bits(M) = n; (n + 127) << 23 is the float 2^n (0 for n = -127). */
@@ -162,21 +169,15 @@ static int run_rows(const eaw_level *L, eaw_row_fn row, const int *order, int th
     return nomem ? -1 : bad;
 }
 
-eaw_result eaw_atrous_fast_run(eaw_job *job, eaw_row_fn row)
+/* Counts the non-finite colour samples (per row, summed in order) and marks the pixels whose
+ * active guides are not finite; returns -1 when out of memory, else whether any guide is bad.
+ * *flags is allocated when something non-finite is found. */
+static int scan_input(const eaw_job *job, long long *nf, unsigned char **flags)
 {
     const int w = job->width, h = job->height, T = job->threads;
     const size_t n = (size_t)w * h;
-    float *tmp = malloc(3 * n * sizeof(float));
-    int *order = malloc((size_t)h * sizeof(int));
     long long *rownf = malloc((size_t)h * sizeof(long long));
-    if (!tmp || !order || !rownf) {
-        free(tmp);
-        free(order);
-        free(rownf);
-        return EAW_ERR_NOMEM;
-    }
-
-    /* Non-finite input: colour samples counted (per row, summed in order), guides checked. */
+    if (!rownf) return -1;
     int guide_bad = 0;
 #pragma omp parallel for num_threads(T) schedule(static) reduction(| : guide_bad)
     for (int y = 0; y < h; y++) {
@@ -190,32 +191,53 @@ eaw_result eaw_atrous_fast_run(eaw_job *job, eaw_row_fn row)
         }
         rownf[y] = k;
     }
-    long long nf = 0;
+    *nf = 0;
     for (int y = 0; y < h; y++)
-        nf += rownf[y];
+        *nf += rownf[y];
     free(rownf);
-    job->nonfinite_in = nf;
+    if (!guide_bad && !*nf) return 0;
+    *flags = calloc(n, 1);
+    if (!*flags) return -1;
+    if (guide_bad) {
+#pragma omp parallel for num_threads(T) schedule(static)
+        for (size_t i = 0; i < n; i++)
+            if ((job->normal && !finite3(job->normal, i)) ||
+                (job->position && !finite3(job->position, i)))
+                (*flags)[i] = BAD_GUIDE;
+    }
+    return guide_bad;
+}
 
+eaw_result eaw_atrous_fast_run(eaw_job *job, eaw_row_fn row)
+{
+    const int w = job->width, h = job->height, T = job->threads;
+    const size_t n = (size_t)w * h;
+    float *tmp = malloc(3 * n * sizeof(float));
+    int *order = malloc((size_t)h * sizeof(int));
     unsigned char *flags = NULL;
     float *clean = NULL; /* 3 clean colour planes + the ok plane, when colour has non-finite */
     eaw_result r = EAW_OK;
-    if (guide_bad || nf) {
-        flags = calloc(n, 1);
-        if (!flags) {
+    if (!tmp || !order) {
+        r = EAW_ERR_NOMEM;
+        goto done;
+    }
+
+    /* Non-finite input is rare, so it is not looked for up front: level 0 runs the clean
+     * kernel and also flags non-finite centres (every pixel is one); only then is the input
+     * scanned, counted, and level 0 redone with the non-finite rules. A 1x1 image has no
+     * kernel run at level 0 and is scanned at once. */
+    int scanned = 0, color_bad = 0;
+    long long nf = 0;
+    if (w == 1 && h == 1) {
+        if (scan_input(job, &nf, &flags) < 0) {
             r = EAW_ERR_NOMEM;
             goto done;
         }
-        if (guide_bad) {
-#pragma omp parallel for num_threads(T) schedule(static)
-            for (size_t i = 0; i < n; i++)
-                if ((job->normal && !finite3(job->normal, i)) ||
-                    (job->position && !finite3(job->position, i)))
-                    flags[i] = BAD_GUIDE;
-        }
+        scanned = 1;
+        color_bad = nf > 0;
     }
 
     const float *src[3] = {job->color[0], job->color[1], job->color[2]};
-    int color_bad = nf > 0;
     const double log2e = 1.4426950408889634;
     for (int i = 0; i < job->levels; i++) {
         const long long s = 1LL << i;
@@ -232,6 +254,7 @@ eaw_result eaw_atrous_fast_run(eaw_job *job, eaw_row_fn row)
             L.w = w;
             L.h = h;
             L.s = s;
+            L.scan = !scanned;
             L.kc = job->use_color ? clampk(log2e / (job->sigma_c * job->sigma_c)) : 0.0f;
             L.kn = job->normal ? clampk(log2e / ((double)s * s * job->sigma_n * job->sigma_n)) : 0;
             L.kp = job->position ? clampk(log2e / (job->sigma_p * job->sigma_p)) : 0.0f;
@@ -268,12 +291,28 @@ eaw_result eaw_atrous_fast_run(eaw_job *job, eaw_row_fn row)
                 r = EAW_ERR_NOMEM;
                 goto done;
             }
+            if (!scanned) {
+                scanned = 1;
+                if (out_bad) {
+                    int g = scan_input(job, &nf, &flags);
+                    if (g < 0) {
+                        r = EAW_ERR_NOMEM;
+                        goto done;
+                    }
+                    if (g || nf) {
+                        color_bad = nf > 0;
+                        i--; /* redo level 0 with the non-finite rules */
+                        continue;
+                    }
+                }
+            }
             if (flags) out_bad |= fixup(&L, flags, src, T);
             color_bad = out_bad;
         }
         for (int c = 0; c < 3; c++)
             src[c] = dst[c];
     }
+    job->nonfinite_in = nf;
 done:
     free(flags);
     free(clean);

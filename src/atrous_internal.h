@@ -24,6 +24,7 @@ eaw_result eaw_atrous_reference(const eaw_job *job);
 typedef struct eaw_level {
     int w, h;
     long long s;       /* step 2^i */
+    int scan;          /* also report non-finite centre colour and guides (level 0) */
     const float *c[3]; /* colour c_i (non-finite samples replaced by 0 when ok is set) */
     const float *ok;   /* NULL, or per pixel 1 = colour finite, 0 = not (weight dropped) */
     const float *n[3]; /* normal planes, NULL when the term is off */
@@ -44,7 +45,7 @@ typedef struct eaw_ring {
 
 /* Filters row y of one level into L->o, with this thread's ring (rows of one level, visited
  * in any order; fastest in the interleaved order); returns nonzero when an output is not
- * finite. */
+ * finite or, with L->scan, a centre's colour or active guide is not finite. */
 typedef int (*eaw_row_fn)(const eaw_level *L, int y, eaw_ring *ring);
 int eaw_row_scalar(const eaw_level *L, int y, eaw_ring *ring); /* atrous_fast.c */
 int eaw_row_avx2(const eaw_level *L, int y, eaw_ring *ring);   /* atrous_avx2.c */

@@ -7,8 +7,8 @@
  *   V_SET1(x)          broadcast
  *   V_FMA(a, b, c)     a*b + c        V_FNMA(a, b, c)   c - a*b
  *   V_MAX(a, c)        a > c ? a : c lane-wise (c where a is NaN)
- *   V_ROUND(t)         round to nearest, ties to even
- *   V_SCALE(p, n)      p * 2^n for integral n in [-127, 0]
+ *   V_FLOOR(t)         floor, or V_FRAC(t) = t - floor(t) (exact)
+ *   V_SCALE(p, n)      p * 2^floor(n) for n in [-127, 0] (n integral unless V_FRAC)
  *   ROW_FN             the name of the eaw_row_fn to define (see eaw_row_fn)
  *   EXP2_FN            the name of the eaw_exp2_* test entry to define
  *   V_LOAD_PART(p, lo, hi)  optional: lanes lo <= l < hi of p, 0 elsewhere, without touching
@@ -33,21 +33,25 @@ static const float eaw_log2h[5][5] = {{-8, -6, (float)(EAW_L3 - 4), -6, -8},
                                       {-6, -4, (float)(EAW_L3 - 2), -4, -6},
                                       {-8, -6, (float)(EAW_L3 - 4), -6, -8}};
 
-/* 2^f on f in [-1/2, 1/2]: degree-5 polynomial fitted for relative error (Remez-like
- * iteration); 2.4e-7 relative error evaluated in float, 7.5e-8 exact. */
-#define EXP2_C0 1.00000012f
-#define EXP2_C1 0.693146944f
-#define EXP2_C2 0.240221202f
-#define EXP2_C3 0.0555071346f
-#define EXP2_C4 0.00967554096f
-#define EXP2_C5 0.00132764643f
+/* 2^f on f in [0, 1): degree-5 polynomial fitted for relative error (iterated weighted least
+ * squares on Chebyshev nodes); 7.5e-8 exact, 1.8e-7 evaluated in float. */
+#define EXP2_C0 0.99999994f
+#define EXP2_C1 0.693153083f
+#define EXP2_C2 0.240153611f
+#define EXP2_C3 0.0558263175f
+#define EXP2_C4 0.00898934063f
+#define EXP2_C5 0.00187757646f
 
-/* 2^t for t <= 0; t < -127, -inf and NaN give 0 (under FTZ, see atrous_fast.c). */
+/* 2^t for t <= 0 as 2^floor(t) * 2^(t - floor(t)); t < -127, -inf and NaN give 0 (under FTZ,
+ * see atrous_fast.c). */
 static ALWAYS_INLINE vf vexp2(vf t)
 {
     t = V_MAX(t, V_SET1(-127.0f));
-    vf n = V_ROUND(t);
-    vf f = t - n;
+#ifdef V_FRAC
+    vf f = V_FRAC(t), n = t; /* V_SCALE floors n itself */
+#else
+    vf n = V_FLOOR(t), f = t - n;
+#endif
     vf p = V_FMA(V_SET1(EXP2_C5), f, V_SET1(EXP2_C4));
     p = V_FMA(p, f, V_SET1(EXP2_C3));
     p = V_FMA(p, f, V_SET1(EXP2_C2));
@@ -114,6 +118,7 @@ typedef struct rowctx {
 typedef struct centre {
     vf c[3], n[3], p[3], ok;
     vf sw, s[3];
+    vf chk; /* NaN where a centre input is not finite (L->scan only) */
 } centre;
 
 static ALWAYS_INLINE void load_centre(const rowctx *R, centre *C, long long x0, int part, int hn,
@@ -131,6 +136,10 @@ static ALWAYS_INLINE void load_centre(const rowctx *R, centre *C, long long x0, 
                           : V_LOAD(L->p[ch] + o + x0);
     }
     C->ok = hok ? load_part(L->ok + R->yo, x0, R->w) : V_SET1(1.0f);
+    C->chk = V_SET1(0.0f);
+    if (L->scan) /* x - x is NaN exactly when x is not finite */
+        for (int ch = 0; ch < 3; ch++)
+            C->chk = C->chk + (C->c[ch] - C->c[ch]) + (C->n[ch] - C->n[ch]) + (C->p[ch] - C->p[ch]);
     const vf h00 = V_SET1(EAW_H00);
     C->sw = h00;
     for (int ch = 0; ch < 3; ch++)
@@ -216,7 +225,7 @@ static ALWAYS_INLINE vf finish(const rowctx *R, centre *C, long long x0, long lo
             V_STORE(dst, o[ch]);
         }
     }
-    return (o[0] - o[0]) + (o[1] - o[1]) + (o[2] - o[2]);
+    return (o[0] - o[0]) + (o[1] - o[1]) + (o[2] - o[2]) + C->chk;
 }
 
 /* Interior lanes x0..x0+VW-1: every tap inside, nothing checked, fully unrolled. */

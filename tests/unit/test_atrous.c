@@ -243,6 +243,35 @@ static void test_nonfinite(eaw_isa isa)
     img_free(&ref);
 }
 
+/* Only guides non-finite (colour all finite): found although no output turns non-finite. */
+static void test_nonfinite_guides(eaw_isa isa)
+{
+    img m = img_new(53, 41), r = img_new(53, 41);
+    for (int c = 0; c < 3; c++) {
+        memcpy(r.c[c], m.c[c], 53 * 41 * sizeof(float));
+        memcpy(r.n[c], m.n[c], 53 * 41 * sizeof(float));
+        memcpy(r.p[c], m.p[c], 53 * 41 * sizeof(float));
+    }
+    m.n[0][20 * 53 + 30] = r.n[0][20 * 53 + 30] = NAN;
+    m.p[1][7 * 53 + 2] = r.p[1][7 * 53 + 2] = -INFINITY;
+    eaw_report rep;
+    CHECK(run(&m, params(isa, 4, 0.5f, 0.3f, 1.0f), 1, 1, &rep) == EAW_OK);
+    CHECK(rep.nonfinite_in == 0);
+    CHECK(all_finite(&m));
+    for (int c = 0; c < 3; c++) {
+        CHECK(m.o[c][20 * 53 + 30] == m.c[c][20 * 53 + 30]);
+        CHECK(m.o[c][7 * 53 + 2] == m.c[c][7 * 53 + 2]);
+    }
+    CHECK(run(&r, params(EAW_ISA_REFERENCE, 4, 0.5f, 0.3f, 1.0f), 1, 1, NULL) == EAW_OK);
+    double maxd = 0;
+    for (int c = 0; c < 3; c++)
+        for (int i = 0; i < 53 * 41; i++)
+            maxd = fmax(maxd, fabs(m.o[c][i] - r.o[c][i]));
+    CHECK_NEAR(maxd, 0, 1e-5);
+    img_free(&m);
+    img_free(&r);
+}
+
 static void test_args(eaw_isa isa)
 {
     img m = img_new(8, 6);
@@ -354,6 +383,7 @@ int main(void)
         test_transpose(isa, 1, 19);
         test_transpose(isa, 23, 14);
         test_nonfinite(isa);
+        test_nonfinite_guides(isa);
         test_args(isa);
         test_threads(isa);
         test_report(isa);

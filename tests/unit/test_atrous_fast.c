@@ -22,7 +22,7 @@ static void check_exp2(const char *name, exp2_fn f)
         worst = fmax(worst, fabs(r[i] - want) / want);
     }
     printf("%s: max relative error %.3g over t in [-125.5, 0]\n", name, worst);
-    CHECK(worst <= 3e-7);
+    CHECK(worst <= 2e-7);
     /* exp(x) = 2^(x log2 e): the same bound on x in [-87, 0], through the float product the
      * kernel forms (its log2(e) is folded into the 1/σ^2 constants). */
     for (size_t i = 0; i < n; i++)
