@@ -1,0 +1,38 @@
+#!/bin/sh
+# bench.sh: runs the bench program over the tracer scenes, then plots time against relMSE with
+# each method's Pareto front. usage: bench.sh BUILD TESTDATA OUTDIR (BENCH_QUICK=1: a smoke run)
+set -eu
+BUILD=$1 TESTDATA=$2 OUT=$3
+quick=${BENCH_QUICK:-0}
+[ -f "$TESTDATA/box_4spp.exr" ] || { echo "bench: no $TESTDATA/box_4spp.exr: run make testdata" >&2; exit 2; }
+mkdir -p "$OUT"
+"$BUILD/bench" "$TESTDATA" "$BUILD/eawdenoise" "$OUT" "$quick"
+csv=$OUT/results.csv
+# Pareto front per method: by increasing time, the points that lower the best relMSE so far.
+for m in eaw atrous_plain gaussian literal unfiltered oidn; do
+    awk -F, -v m="$m" 'NR > 1 && $2 == m && $10 != "" && $10 != "nan" {
+        t = ($7 == "" ? 0 : $7); if (t <= 0) t = 0.001; print t, $10 }' "$csv" |
+        sort -g | awk 'BEGIN { b = 1e300 } $2 < b { b = $2; print }' >"$OUT/front_$m.dat"
+    awk -F, -v m="$m" 'NR > 1 && $2 == m && $10 != "" && $10 != "nan" {
+        t = ($7 == "" ? 0 : $7); if (t <= 0) t = 0.001; print t, $10 }' "$csv" >"$OUT/all_$m.dat"
+done
+if command -v gnuplot >/dev/null 2>&1; then
+    plot=""
+    for m in eaw literal atrous_plain gaussian unfiltered oidn; do
+        [ -s "$OUT/all_$m.dat" ] || continue
+        plot="$plot${plot:+, }'$OUT/all_$m.dat' with points pt 7 ps 0.8 title '$m', '$OUT/front_$m.dat' with lines lw 2 notitle"
+    done
+    gnuplot <<GP
+set terminal pngcairo size 1000,700 noenhanced
+set output '$OUT/time_vs_error.png'
+set logscale xy
+set xlabel 'filter time per frame (ms; unfiltered plotted at 0.001)'
+set ylabel 'relMSE against the reference'
+set title 'eawdenoise bench: all scenes and spp; lines = Pareto front per method'
+set key outside right
+plot $plot
+GP
+    echo "bench: wrote $csv and $OUT/time_vs_error.png"
+else
+    echo "bench: wrote $csv (gnuplot not found: no plot)"
+fi
