@@ -29,10 +29,11 @@
  *   (Schied et al. 2017, eq. 3-5, with Dammertz's position term made scale-free), and carries
  *   the variance as Var' = sum (h w)^2 Var(q) / (sum h w)^2.
  * - A non-finite colour (not background) is repaired from its neighbours by the guides alone.
- * - Skips (reported): constant normal/position/albedo planes are not evaluated; pixels whose
- *   variance AOV is 0 over their 3x3 neighbourhood pass through; so do 64-pixel row segments
- *   with nothing to filter; levels_auto stops after a level that changed the luminance by less
- *   than EAW_AUTO_LEVEL_TAU of the input's noise power.
+ * - Pixels whose variance AOV is 0 over their 3x3 neighbourhood (noise-free: emitters, flat
+ *   fills) and black texels keep their value and are nobody's neighbour.
+ * - Skips (reported): constant normal/position/albedo planes are not evaluated; 64-pixel row
+ *   segments with nothing to filter are not computed at any level; levels_auto stops after a level
+ * that changed the luminance by less than EAW_AUTO_LEVEL_TAU of the input's noise power.
  * Deterministic for any thread count: every pixel is computed alone in a fixed order, and the
  * levels_auto sums are added row by row in order.
  */
@@ -206,15 +207,19 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     /* Noise-free pixels: zero variance all around (only when the variance is measured). */
     long long nfree = 0;
     blur3(va, valid, w, h, threads, vb);
-    /* A measured noise-free pixel (an emitter, mostly) is nobody's neighbour: next to a noisy
-     * surface it would be accepted by that surface's wide luminance tolerance and bleed. It keeps
-     * its value (skip) or is filtered among identical values only (no skip). */
+    /* A measured noise-free pixel (an emitter, mostly) keeps its value and is nobody's
+     * neighbour: next to a noisy surface it would be accepted by that surface's wide luminance
+     * tolerance and bleed. The skip is in not computing it (tile skip below). */
     if (vsrc == 1)
         for (size_t i = 0; i < n; i++)
-            if (valid[i] && vb[i] == 0) {
-                valid[i] = 0;
-                if (skip) fixed[i] = 1, nfree++;
-            }
+            if (valid[i] && vb[i] == 0) valid[i] = 0, fixed[i] = 1, nfree++;
+    /* A black texel (albedo < ε in every channel) has no illumination to recover: it keeps its
+     * value and is nobody's neighbour (its colour / ε would be an outlier). */
+    if (alb)
+        for (size_t i = 0; i < n; i++)
+            if (valid[i] && !(alb[0][i] >= EAW_AUTO_ALBEDO_EPS) &&
+                !(alb[1][i] >= EAW_AUTO_ALBEDO_EPS) && !(alb[2][i] >= EAW_AUTO_ALBEDO_EPS))
+                valid[i] = 0, fixed[i] = 1;
     for (int y = 0; y < h; y++)
         for (int t = 0; t < ntile; t++) {
             unsigned char a = 0;

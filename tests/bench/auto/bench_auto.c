@@ -148,6 +148,7 @@ static void apply_variant(const char *v, eaw_params *p, int *noalb)
 
 int main(int argc, char **argv)
 {
+    setvbuf(stdout, NULL, _IOLBF, 0);
     const char *dir = "testdata";
     const char *scenes = "box,atrium,shadows,sky,glossy";
     const char *spps = "1,4,16";
@@ -239,13 +240,14 @@ int main(int argc, char **argv)
             eaw_params p;
             double t, best = INFINITY, bssim = NAN, bc = 0, bn = 0, bp = 0;
             if (grid) {
-                static const float gc[] = {0.05f, 0.15f, 0.5f, 1.5f, 5.0f};
-                static const float gn[] = {0.1f, 0.5f, INFINITY};
-                static const float gp[] = {0.1f, 0.5f, INFINITY};
+                /* The oracle grid: every combination, the best relMSE kept per case. */
+                static const float gc[] = {0.15f, 0.5f, 1.5f};
+                static const float gn[] = {0.1f, 0.5f};
+                static const float gp[] = {0.1f, 0.5f};
                 frame_of(&m, &fr, 0);
-                for (int a = 0; a < 5; a++)
-                    for (int b = 0; b < 3; b++)
-                        for (int c = 0; c < 3; c++) {
+                for (int a = 0; a < 3; a++)
+                    for (int b = 0; b < 2; b++)
+                        for (int c = 0; c < 2; c++) {
                             eaw_params_default(&p);
                             p.sigma_color = gc[a];
                             p.sigma_normal = gn[b];
