@@ -92,6 +92,8 @@ struct eaw_denoise_job {
     double t0;
     eaw_image_meta meta; /* of the colour input: kept by the output */
     eaw_colorspace *cs;  /* --colorspace, or NULL */
+    float *background;   /* auto mode: 1 where Depth says there is no geometry (owned) */
+    float *emission[3];  /* auto mode: Emit + Env of the colour's layer (owned) */
 };
 
 void eaw_denoise_job_free(eaw_denoise_job *j)
@@ -102,7 +104,74 @@ void eaw_denoise_job_free(eaw_denoise_job *j)
     for (int k = 0; k < EAW_AOV_COUNT; k++)
         eaw_exr_close(j->files[k]);
     eaw_colorspace_close(j->cs);
+    free(j->background);
+    for (int i = 0; i < 3; i++)
+        free(j->emission[i]);
     free(j);
+}
+
+/* Auto mode's background mask (DESIGN: Blender 3.4 writes Depth 1e10 there, Denoising Depth 0).
+ * A zero Denoising Depth marks background only where the normal is zero too, once loaded. */
+static eaw_result background_from_depth(eaw_denoise_job *j, const float *depth, int zero_is_bg,
+                                        char *err, size_t errlen)
+{
+    size_t n = (size_t)j->frame.width * (size_t)j->frame.height;
+    free(j->background);
+    j->background = malloc(n * sizeof(float));
+    if (!j->background) {
+        snprintf(err, errlen, "out of memory");
+        return EAW_ERR_NOMEM;
+    }
+    const float *const *nr = j->frame.normal;
+    for (size_t i = 0; i < n; i++) {
+        int bg = zero_is_bg ? depth[i] == 0 : depth[i] >= 1e9f;
+        if (bg && zero_is_bg && nr[0]) bg = nr[0][i] == 0 && nr[1][i] == 0 && nr[2][i] == 0;
+        j->background[i] = (float)bg;
+    }
+    j->frame.background = j->background;
+    return EAW_OK;
+}
+
+/* Auto mode: Blender's noise-free emission passes of the colour's layer (3.x Emit/Env, 4.x
+ * Emission/Environment), summed into j->emission; absent passes are no error. */
+static eaw_result load_emission(eaw_denoise_job *j, eaw_exr *in, int part, const char *layer,
+                                char *err, size_t errlen)
+{
+    static const char *const passes[2][2] = {{"Emit", "Emission"}, {"Env", "Environment"}};
+    size_t n = (size_t)j->frame.width * (size_t)j->frame.height;
+    for (int k = 0; k < 2; k++)
+        for (int v = 0; v < 2; v++) {
+            char nm[3][300];
+            const char *names[3];
+            for (int c = 0; c < 3; c++) {
+                snprintf(nm[c], sizeof nm[c], "%s%s%s.%c", layer, layer[0] ? "." : "", passes[k][v],
+                         "RGB"[c]);
+                names[c] = nm[c];
+                if (eaw_exr_find(&in->parts[part], nm[c]) < 0) names[0] = NULL;
+            }
+            if (!names[0]) continue;
+            eaw_result r = eaw_exr_load(in, part, names, 3, err, errlen);
+            if (r != EAW_OK) return r;
+            for (int c = 0; c < 3; c++) {
+                const float *d =
+                    in->parts[part].channels[eaw_exr_find(&in->parts[part], nm[c])].data;
+                if (!d) continue;
+                if (!j->emission[c]) {
+                    j->emission[c] = calloc(n, sizeof(float));
+                    if (!j->emission[c]) {
+                        snprintf(err, errlen, "out of memory");
+                        return EAW_ERR_NOMEM;
+                    }
+                }
+                for (size_t i = 0; i < n; i++)
+                    j->emission[c][i] += d[i];
+            }
+            break;
+        }
+    if (j->emission[0] && j->emission[1] && j->emission[2])
+        for (int c = 0; c < 3; c++)
+            j->frame.emission[c] = j->emission[c];
+    return EAW_OK;
 }
 
 eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
@@ -218,12 +287,20 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
             for (int i = 0; i < ref->nchan; i++)
                 slot[k][i] = planes[i];
         if (k == EAW_AOV_VARIANCE) frame->variance = planes[0];
+        if (k == EAW_AOV_DEPTH && ref->nchan >= 1 && planes[0]) {
+            r = background_from_depth(j, planes[0], ref->background_zero, err, errlen);
+            if (r != EAW_OK) goto fail;
+        }
         const char *names[3];
         int n = eaw_aov_channel_names(f, ref, names);
         for (int i = 0; i < n; i++)
             snprintf(st->map_names[k][i], sizeof st->map_names[k][i], "%s", names[i]);
     }
     *errfile = o->input;
+    if (o->params.mode == EAW_MODE_AUTO) {
+        r = load_emission(j, in, st->map.aov[EAW_AOV_COLOR].part, st->map.layer, err, errlen);
+        if (r != EAW_OK) goto fail;
+    }
     {
         const char *names[3];
         int n = eaw_aov_channel_names(in, &st->map.aov[EAW_AOV_ALPHA], names);
@@ -416,6 +493,22 @@ void eaw_denoise_json(FILE *out, const eaw_denoise_opts *o, const eaw_denoise_st
             p->threads);
     fprintf(out, ", \"levels_run\": %d, \"nonfinite_in\": %lld", st->report.levels_run,
             st->report.nonfinite_in);
+    if (p->mode == EAW_MODE_AUTO) {
+        static const char *const vs[] = {"none", "aov", "moments", "mad"};
+        const eaw_report *r = &st->report;
+        fputs(", \"auto\": {\"sigma_luminance\": ", out);
+        eaw_json_num(out, r->sigma_luminance);
+        fputs(", \"position_footprint\": ", out);
+        eaw_json_num(out, r->position_footprint);
+        fprintf(out,
+                ", \"variance\": \"%s\", \"levels_auto\": %s, \"skipped\": {\"background_pixels\": "
+                "%lld, \"noise_free_pixels\": %lld, \"tiles\": %lld, \"tiles_total\": %lld, "
+                "\"normal_term\": %s, \"position_term\": %s, \"albedo\": %s, \"levels\": %d}}",
+                vs[r->variance_source & 3], p->levels_auto ? "true" : "false", r->pixels_background,
+                r->pixels_noise_free, r->tiles_skipped, r->tiles_total,
+                r->terms_skipped & 1 ? "true" : "false", r->terms_skipped & 2 ? "true" : "false",
+                r->terms_skipped & 4 ? "true" : "false", p->levels - r->levels_run);
+    }
     fputs(", \"seconds\": {\"read\": ", out);
     eaw_json_num(out, st->t_read);
     fputs(", \"filter\": ", out);

@@ -34,7 +34,16 @@ static void usage(FILE *out)
           "      --sigma-normal S     normal sigma, divided by the step (default 0.1)\n"
           "      --sigma-position S   position sigma, in scene units (default 1)\n"
           "                           a sigma of 'inf' switches that term off\n"
-          "      --mode literal       the seed's filter exactly (the only mode so far)\n"
+          "      --mode literal       the seed's filter exactly (default)\n"
+          "      --mode auto          albedo demodulation, variance-guided weights and automatic\n"
+          "                           sigmas (SVGF-style; see AUTO MODE in eawdenoise(1))\n"
+          "  -l, --levels auto        auto mode: stop when a level changes less than the noise\n"
+          "                           floor (at most 8 levels)\n"
+          "      --sigma-luminance S  auto: luminance sigma, in noise deviations (default 4)\n"
+          "      --auto-sigma-normal S  auto: normal sigma (default 0.25)\n"
+          "      --position-scale K   auto: position sigma in pixel footprints x step (default 2)\n"
+          "      --variance-estimator moments|mad  auto, without a variance AOV (default moments)\n"
+          "      --no-skip            auto: filter every pixel (no noise-free/tile/term skips)\n"
           "      --isa NAME           auto, reference, scalar, avx2, avx512 (default auto)\n"
           "  -j, --threads N          worker threads (default: all cores)\n"
           "\n"
@@ -231,6 +240,9 @@ enum {
     OPT_LDR,
 };
 
+/* Auto mode (auto.c). */
+enum { OPT_SIGMA_L = 1200, OPT_AUTO_SIGMA_N, OPT_POS_SCALE, OPT_VAR_EST, OPT_NO_SKIP };
+
 static const struct option long_opts[] = {
     {"levels", required_argument, 0, 'l'},
     {"sigma-color", required_argument, 0, OPT_SIGMA_C},
@@ -239,6 +251,11 @@ static const struct option long_opts[] = {
     {"sigma-position", required_argument, 0, OPT_SIGMA_P},
     {"mode", required_argument, 0, OPT_MODE},
     {"isa", required_argument, 0, OPT_ISA},
+    {"sigma-luminance", required_argument, 0, OPT_SIGMA_L},
+    {"auto-sigma-normal", required_argument, 0, OPT_AUTO_SIGMA_N},
+    {"position-scale", required_argument, 0, OPT_POS_SCALE},
+    {"variance-estimator", required_argument, 0, OPT_VAR_EST},
+    {"no-skip", no_argument, 0, OPT_NO_SKIP},
     {"threads", required_argument, 0, 'j'},
     {"layer", required_argument, 0, OPT_LAYER},
     {"color", required_argument, 0, OPT_COLOR},
@@ -298,6 +315,17 @@ static void print_verbose(const eaw_denoise_opts *o, const eaw_denoise_stats *st
             o->params.mode == EAW_MODE_LITERAL ? "literal" : "auto", o->params.levels,
             st->report.sigma_color, st->report.sigma_normal, st->report.sigma_position,
             eaw_isa_name(st->report.isa_used));
+    if (o->params.mode == EAW_MODE_AUTO) {
+        static const char *const vs[] = {"none", "variance AOV", "local moments", "tile MAD"};
+        const eaw_report *r = &st->report;
+        fprintf(stderr,
+                "  auto      %d levels run, sigma luminance %g, normal %g, position %g (footprint "
+                "%g), variance from %s\n  skipped   %lld background and %lld noise-free pixels, "
+                "%lld of %lld row tiles, terms 0x%x (1 normal, 2 position, 4 albedo)\n",
+                r->levels_run, r->sigma_luminance, r->sigma_normal, r->sigma_position,
+                r->position_footprint, vs[r->variance_source & 3], r->pixels_background,
+                r->pixels_noise_free, r->tiles_skipped, r->tiles_total, r->terms_skipped);
+    }
     if (st->report.nonfinite_in)
         fprintf(stderr, "  non-finite colour samples in the input: %lld\n",
                 st->report.nonfinite_in);
@@ -334,7 +362,37 @@ static int parse_args(int argc, char **argv, cli *out)
         const char *optname = argv[optind - 1];
         switch (c) {
         case 'l':
+            if (strcmp(optarg, "auto") == 0) {
+                o.params.levels_auto = 1;
+                o.params.levels = 8; /* the most --levels auto runs */
+                break;
+            }
             if (!parse_int("--levels", optarg, 1, 30, &o.params.levels)) return EXIT_USAGE;
+            o.params.levels_auto = 0;
+            break;
+        case OPT_SIGMA_L:
+            if (!parse_sigma("--sigma-luminance", optarg, &o.params.sigma_luminance))
+                return EXIT_USAGE;
+            break;
+        case OPT_AUTO_SIGMA_N:
+            if (!parse_sigma("--auto-sigma-normal", optarg, &o.params.auto_sigma_normal))
+                return EXIT_USAGE;
+            break;
+        case OPT_POS_SCALE:
+            if (!parse_sigma("--position-scale", optarg, &o.params.position_scale))
+                return EXIT_USAGE;
+            break;
+        case OPT_VAR_EST:
+            if (strcmp(optarg, "moments") == 0)
+                o.params.variance_estimator = 1;
+            else if (strcmp(optarg, "mad") == 0)
+                o.params.variance_estimator = 2;
+            else
+                return usage_error("--variance-estimator: '%s' is neither 'moments' nor 'mad'%s",
+                                   optarg, "");
+            break;
+        case OPT_NO_SKIP:
+            o.params.no_skip = 1;
             break;
         case 'j':
             if (!parse_int("--threads", optarg, 1, 1024, &o.params.threads)) return EXIT_USAGE;
@@ -353,8 +411,11 @@ static int parse_args(int argc, char **argv, cli *out)
         case OPT_MODE:
             if (strcmp(optarg, "literal") == 0)
                 o.params.mode = EAW_MODE_LITERAL;
+            else if (strcmp(optarg, "auto") == 0)
+                o.params.mode = EAW_MODE_AUTO;
             else
-                return usage_error("--mode: unknown mode '%s'%s (known: literal)", optarg, "");
+                return usage_error("--mode: unknown mode '%s'%s (known: literal, auto)", optarg,
+                                   "");
             break;
         case OPT_ISA:
             if (!parse_isa(optarg, &o.params.isa))
