@@ -15,16 +15,17 @@ TD_REF_SEED = 1000
 TD_INPUTS = $(foreach s,$(TD_SCENES),$(foreach n,1 4 16,$(TESTDATA)/$(s)_$(n)spp.exr))
 TD_REFS = $(TD_SCENES:%=$(TESTDATA)/%_ref.exr)
 TD_1080 = $(TESTDATA)/atrium_1080p_4spp.exr
-# What the images depend on: the tracer's code and this file, not the binary's link time
-# (a libeaw change elsewhere must not trigger a 10-minute re-render).
-TD_DEPS = $(TRACE_C) $(wildcard testdata-gen/*.h) mk/testdata.part.mk
+# What the images depend on: the tracer's code, not the binary's link time (a libeaw change
+# elsewhere must not trigger a long re-render) nor this file (after changing a recipe's
+# arguments here, delete the affected files).
+TD_DEPS = $(TRACE_C) $(wildcard testdata-gen/*.h)
 TD_RUN = $(BUILD)/eawtrace -q --stats
 
 testdata: $(TD_INPUTS) $(TD_REFS) $(TD_1080)
 	@cat $(TESTDATA)/*.log | awk '/rays in/ { for (i = 1; i <= NF; i++) { \
 	    if ($$(i+1) == "rays") r += $$i; if ($$(i+1) == "s,") t += $$i } } \
 	    END { printf "testdata: %s up to date; %.0f rays in %.1f s render time, %.2f Mrays/s\n", \
-	    "$(TESTDATA)/", r, t, t > 0 ? r / t / 1e6 : 0 }'
+	    "$(TESTDATA)/", r, t, (t > 0 ? r / t / 1e6 : 0) }'
 
 define td_input
 $(TESTDATA)/%_$(1)spp.exr: $(TD_DEPS) | $(BUILD)/eawtrace
