@@ -645,6 +645,7 @@ int main(int argc, char **argv)
     }
     /* Leftovers of a killed run into this output go; a signal now leaves none of ours. */
     if (!list) eaw_tmp_guard(o.output, quiet ? NULL : stderr);
+    if (!list && o.preview) eaw_tmp_guard(o.preview, quiet ? NULL : stderr);
 
     eaw_denoise_stats st;
     char err[2048];

@@ -69,6 +69,12 @@ expect_exit 0 "$EAWDENOISE" 'f_####.exr' -o 'd_####.exr' --preview 'pv_####.png'
 expect_exit 2 "$EAWDENOISE" 'f_####.exr' -o 'e_####.exr' --preview one.png &&
     expect_msg "eawdenoise: the preview 'one.png' has no frame number, so every frame would overwrite it; use a pattern such as preview_####.png"
 
+# A killed run's temporary preview goes, as outputs' do (tmpfiles.c; pid 999999 is not running).
+touch .lp.png.eawtmp-999999-1000000
+expect_exit 0 "$EAWDENOISE" in.exr -o lp.exr --preview lp.png &&
+    expect_msg "removed the temporary of a run that was killed" &&
+    ! ls -a | grep -q 'lp.png.eawtmp' && ok "stale preview temporary removed"
+
 # Errors: before any work, nothing written.
 expect_exit 2 "$EAWDENOISE" in.exr -o x.exr --preview x.tif &&
     expect_msg "eawdenoise: x.tif: a preview is a .png, .jpg or .jpeg picture"
