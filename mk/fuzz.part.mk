@@ -51,15 +51,17 @@ $(FUZZ_BUILD)/obj/fuzz_%.o: tests/fuzz/fuzz_%.c $(wildcard src/*.h) src/eawdenoi
 $(FUZZ_BUILD)/fuzz_%: $(FUZZ_BUILD)/obj/fuzz_%.o $(FUZZ_BUILD)/libeaw-fuzz.a
 	$(FUZZ_CXX) $(FUZZ_SAN) -fsanitize=fuzzer -o $@ $^ $(FUZZ_LIBS)
 
-# One target at a time (the machine is shared); OMP_NUM_THREADS=1 keeps each to one core.
+# One target at a time (the machine is shared); OMP_NUM_THREADS=1 keeps each to one core. An
+# allocation above 512 MiB counts as a finding (a header must not buy that much memory).
 fuzz-run: fuzz
 	@set -e; for t in $(FUZZ_TARGETS); do \
 	    mkdir -p $(FUZZ_BUILD)/corpus/$$t $(FUZZ_BUILD)/artifacts; \
 	    echo "fuzz-run: $$t for $(FUZZ_SECONDS) s"; \
-	    OMP_NUM_THREADS=1 $(FUZZ_JOBS_NICE) $(FUZZ_BUILD)/$$t -max_total_time=$(FUZZ_SECONDS) \
-	        -timeout=10 -rss_limit_mb=2048 -max_len=65536 -close_fd_mask=3 -print_final_stats=1 \
-	        -artifact_prefix=$(FUZZ_BUILD)/artifacts/$$t- \
-	        $(FUZZ_BUILD)/corpus/$$t tests/fuzz/corpus/$$t 2>&1 | tee $(FUZZ_BUILD)/$$t.log | \
-	        grep -E '^#[0-9]+ +(INITED|DONE)|^stat::|ERROR|SUMMARY|Test unit written'; \
-	    ! grep -q 'Test unit written' $(FUZZ_BUILD)/$$t.log; \
+	    rc=0; OMP_NUM_THREADS=1 $(FUZZ_JOBS_NICE) $(FUZZ_BUILD)/$$t -max_total_time=$(FUZZ_SECONDS) \
+	        -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512 -max_len=65536 -close_fd_mask=3 \
+	        -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/artifacts/$$t- \
+	        $(FUZZ_BUILD)/corpus/$$t tests/fuzz/corpus/$$t >$(FUZZ_BUILD)/$$t.log 2>&1 || rc=$$?; \
+	    grep -E '^#[0-9]+ +(INITED|DONE)|^stat::number_of_executed|ERROR|SUMMARY|Test unit written' \
+	        $(FUZZ_BUILD)/$$t.log || true; \
+	    if [ $$rc -ne 0 ]; then echo "fuzz-run: $$t failed (exit $$rc): $(FUZZ_BUILD)/$$t.log"; exit 1; fi; \
 	done
