@@ -69,8 +69,8 @@ typedef enum eaw_isa {
 const char *eaw_isa_name(eaw_isa isa);
 
 /* Filter parameters. Sigmas are the standard deviations σ of the DESIGN contract; the seed
- * GLSL's c_phi/n_phi/p_phi are σ². A sigma of INFINITY (or <= 0 means "term off": see
- * eaw_params_default) disables that term. */
+ * GLSL's c_phi/n_phi/p_phi are σ². A sigma of INFINITY disables that term (its AOV is then
+ * ignored); a sigma <= 0 or NaN is EAW_ERR_ARG. */
 typedef struct eaw_params {
     int levels;           /* number of à-trous levels N, >= 1; default 5 */
     float sigma_color;    /* σ_c, default 1.0 */
