@@ -4,8 +4,14 @@
 # same setting equals the fast path's.
 . "$ROOT/tests/lib.sh"
 td=$ROOT/testdata
-[ -f "$td/box_4spp.exr" ] && [ -f "$td/box_ref.exr" ] || skip "needs make testdata"
-[ -x "$EAWDENOISE" ] || skip "needs $EAWDENOISE"
+if ! [ -f "$td/box_4spp.exr" ] || ! [ -f "$td/box_ref.exr" ]; then
+    # No `make testdata` here (a clean CI clone): trace a small box and its reference instead.
+    td=$TEST_TMP/td
+    mkdir -p "$td"
+    "$EAWTRACE" --scene box --spp 4 --size 96x96 --seed 1 -o "$td/box_4spp.exr" &&
+        "$EAWTRACE" --scene box --spp 256 --size 96x96 --seed 2 -o "$td/box_ref.exr" ||
+        { echo "eawtrace failed"; exit 1; }
+fi
 ${CC:-cc} ${CFLAGS_T:-} -I"$ROOT/src" -o "$BUILD/bench" "$ROOT/tests/bench/bench.c" \
     "$BUILD/libeaw.a" ${LDLIBS_T:-} || { echo "bench does not build"; exit 1; }
 BENCH_QUICK=1 sh "$ROOT/tests/bench/bench.sh" "$BUILD" "$td" out || fail "bench.sh failed"
