@@ -200,9 +200,22 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         else
             eaw_auto_var_mad(lum, valid, w, h, threads, va);
     }
+    /* The noise floor of levels_auto: the input's noise power, with each pixel's variance capped
+     * at 4x the median (lamp edges and fireflies carry variances 1e4x the rest at 4 spp and
+     * would make the floor meaningless; box scene: 1 level run instead of 5). */
     double vsum0 = 0;
-    for (size_t i = 0; i < n; i++)
-        vsum0 += va[i];
+    if (params->levels_auto) {
+        size_t m = 0, stride = n > 65536 ? n / 65536 : 1;
+        float *smp = malloc((n / stride + 1) * sizeof *smp);
+        if (smp) {
+            for (size_t i = 0; i < n; i += stride)
+                if (valid[i]) smp[m++] = va[i];
+            float med = eaw_auto_median(smp, m);
+            free(smp);
+            for (size_t i = 0; i < n; i++)
+                if (valid[i]) vsum0 += va[i] < 4 * med ? va[i] : 4 * med;
+        }
+    }
 
     /* Noise-free pixels: zero variance all around (only when the variance is measured). */
     long long nfree = 0;

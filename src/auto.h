@@ -17,8 +17,9 @@ extern "C" {
 #define EAW_AUTO_POS_SCALE 2.0f   /* σ_p in units of step x pixel footprint */
 #define EAW_AUTO_ALBEDO_EPS 0.01f /* albedo floor of the demodulation */
 #define EAW_AUTO_TILE 64          /* pixels per row segment for the tile skip */
-#define EAW_AUTO_LEVEL_TAU 0.01   /* levels_auto: stop below this share of the input's noise power \
-                                   */
+#define EAW_AUTO_LEVEL_TAU                                                                         \
+    0.01 /* levels_auto: stop below this share of the input's noise power                          \
+          */
 
 /* Rec. 709 luminance, the ℓ of the variance-guided weight. */
 static inline float eaw_luma(float r, float g, float b)
@@ -56,6 +57,9 @@ void eaw_auto_var_mad(const float *lum, const float *valid, int width, int heigh
  * jumps, does not count). Returns the median footprint over valid pixels (0 if none). */
 float eaw_auto_footprint(const float *const position[3], const float *valid, int width, int height,
                          int threads, float *ipfoot);
+
+/* Median of v[0..n) (reorders v); 0 for n = 0. */
+float eaw_auto_median(float *v, size_t n);
 
 #ifdef __cplusplus
 }

@@ -12,8 +12,7 @@ static int cmp_float(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* Median of v[0..n) (reorders v); 0 for n = 0. */
-static float median(float *v, size_t n)
+float eaw_auto_median(float *v, size_t n)
 {
     if (!n) return 0;
     qsort(v, n, sizeof *v, cmp_float);
@@ -53,7 +52,7 @@ float eaw_auto_footprint(const float *const position[3], const float *valid, int
     if (tmp) {
         for (size_t i = 0; i < n; i++)
             if (ipfoot[i] > 0) tmp[m++] = ipfoot[i];
-        med = median(tmp, m);
+        med = eaw_auto_median(tmp, m);
         free(tmp);
     }
     /* A pixel whose neighbours sit on the same spot (or that has none) takes the median: a zero
@@ -179,7 +178,7 @@ void eaw_auto_var_mad(const float *lum, const float *valid, int width, int heigh
     size_t na = 0;
     for (size_t i = 0; i < n; i++)
         if (!isnan(det[i])) all[na++] = det[i];
-    float gmed = median(all, na);
+    float gmed = eaw_auto_median(all, na);
     const double scale = 1.0 / (0.6745 * 0.6745 * DETAIL_GAIN);
 #pragma omp parallel for num_threads(threads) schedule(static)
     for (int t = 0; t < tw * th; t++) {
@@ -190,7 +189,7 @@ void eaw_auto_var_mad(const float *lum, const float *valid, int width, int heigh
                 float d = det[(size_t)y * width + x];
                 if (!isnan(d)) buf[m++] = d;
             }
-        float med = m >= 16 ? median(buf, (size_t)m) : gmed;
+        float med = m >= 16 ? eaw_auto_median(buf, (size_t)m) : gmed;
         tile[t] = (float)(med * med * scale);
     }
     for (int y = 0; y < height; y++)
