@@ -269,6 +269,25 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
             r = eaw_exr_load(in, p, NULL, 0, err, errlen);
             if (r != EAW_OK) goto fail;
         }
+    } else {
+        /* One decode per part for every channel used: each eaw_exr_load call inflates every
+         * chunk of the part again, whatever channels it keeps. */
+        for (int p = 0; p < in->nparts; p++) {
+            const char *names[3 * EAW_AOV_COUNT];
+            int n = 0;
+            for (int k = 0; k < EAW_AOV_COUNT; k++) {
+                const eaw_aov_ref *ref = &st->map.aov[k];
+                if (files[k] || ref->part != p) continue;
+                if (o->params.mode == EAW_MODE_LITERAL &&
+                    (k == EAW_AOV_DEPTH || k == EAW_AOV_VARIANCE))
+                    continue;
+                if (k == EAW_AOV_ALPHA && !o->output) continue;
+                n += eaw_aov_channel_names(in, ref, names + n);
+            }
+            if (!n) continue;
+            r = eaw_exr_load(in, p, names, n, err, errlen);
+            if (r != EAW_OK) goto fail;
+        }
     }
     const float *dummy[3];
     const float **slot[EAW_AOV_COUNT] = {
