@@ -10,3 +10,10 @@ $(BENCH_AUTO): tests/bench/auto/bench_auto.c $(LIBA)
 bench-auto: $(BENCH_AUTO)
 	nice -n 10 $(BENCH_AUTO) --dir $(TESTDATA) $(BENCH_AUTO_ARGS)
 	nice -n 10 $(BENCH_AUTO) --dir $(TESTDATA) --time-1080
+
+# The auto-mode level kernel vectorises (exp polynomial, fminf, fabsf) only without errno/trap
+# semantics and with finite math; auto.c hands it finite planes only (non-finite guides are
+# replaced by 0 where their pixels are already excluded).
+AUTO_KERNEL_FLAGS = -fno-math-errno -fno-trapping-math -fno-signed-zeros -ffinite-math-only
+$(BUILD)/obj/auto_kernel.o $(BUILD)/obj/auto_kernel_avx2.o $(BUILD)/obj/auto_kernel_avx512.o: \
+    CFLAGS_BASE += $(AUTO_KERNEL_FLAGS)

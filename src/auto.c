@@ -147,10 +147,10 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     if (pos && skip && constant_planes(pos, 3, bg, n)) pos = NULL, terms_skipped |= 2;
     if (alb && skip && constant_planes(alb, 3, bg, n)) alb = NULL, terms_skipped |= 4;
 
-    long long nbg = 0;
+    long long nbg = 0, nbadg = 0;
     double lsum = 0;
     long long lcount = 0;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : nbg, lsum, lcount)
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : nbg, lsum, lcount, nbadg)
     for (size_t i = 0; i < n; i++) {
         int cfin = isfinite(frame->color[0][i]) && isfinite(frame->color[1][i]) &&
                    isfinite(frame->color[2][i]);
@@ -163,6 +163,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         valid[i] = !fixed[i] && cfin;
         centre[i] = cfin;
         nbg += bg[i];
+        nbadg += !gfin;
         for (int c = 0; c < 3; c++) {
             fac[c][i] = alb && !bg[i] ? eaw_demod_factor(alb[c][i]) : 1.0f;
             float e = emi && isfinite(emi[c][i]) ? emi[c][i] : 0.0f;
@@ -173,6 +174,30 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
             lsum += fabsf(lum[i]);
             lcount++;
         }
+    }
+
+    /* The kernel is built with finite math (auto.part.mk): non-finite guide values, whose pixels
+     * are already excluded, are replaced by 0 in private copies. */
+    float *gcopy = NULL;
+    const float *nrm_s[3], *pos_s[3];
+    if (nbadg) {
+        gcopy = malloc(6 * n * sizeof(float));
+        if (!gcopy) {
+            free(mem);
+            free(bytes);
+            return EAW_ERR_NOMEM;
+        }
+        for (int c = 0; c < 3; c++) {
+            float *dn = gcopy + (size_t)c * n, *dp = gcopy + (size_t)(3 + c) * n;
+            for (size_t i = 0; i < n; i++) {
+                if (nrm) dn[i] = isfinite(nrm[c][i]) ? nrm[c][i] : 0.0f;
+                if (pos) dp[i] = isfinite(pos[c][i]) ? pos[c][i] : 0.0f;
+            }
+            nrm_s[c] = dn;
+            pos_s[c] = dp;
+        }
+        if (nrm) nrm = nrm_s;
+        if (pos) pos = pos_s;
     }
 
     /* Variance of the demodulated luminance. */
@@ -267,6 +292,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     }
     float *rowsum = malloc((size_t)h * sizeof *rowsum);
     if (!rowsum) {
+        free(gcopy);
         free(mem);
         free(bytes);
         return EAW_ERR_NOMEM;
@@ -351,6 +377,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         report->tiles_total = (long long)run * ntile * h;
         report->terms_skipped = terms_skipped;
     }
+    free(gcopy);
     free(mem);
     free(bytes);
     return EAW_OK;

@@ -3,6 +3,8 @@
 #ifndef EAW_AUTO_KERNEL_H
 #define EAW_AUTO_KERNEL_H
 
+#include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -39,9 +41,9 @@ long long eaw_auto_level_avx512(const eaw_auto_level *L);
 /* exp(-e) for e >= 0, in float: 2^n by the exponent bits, 2^f (f in (-1,0]) by a degree-7
  * Taylor polynomial of exp(f ln 2) (relative error < 2e-6). Plain arithmetic, so the loops
  * that call it vectorise, and the result is the same wherever it is computed. */
-static inline float kexp_neg(float e)
+static inline __attribute__((always_inline)) float kexp_neg(float e)
 {
-    e = e < 87.0f ? e : 87.0f;
+    e = fminf(e, 87.0f);
     float t = -e * 1.44269504f;
     int n = (int)t; /* toward zero: f = t - n in (-1, 0] */
     float g = (t - (float)n) * 0.693147181f;
@@ -65,7 +67,8 @@ static inline float kexp_neg(float e)
 static const float kb3f[5] = {1.0f / 16, 1.0f / 4, 3.0f / 8, 1.0f / 4, 1.0f / 16};
 
 /* One row segment [x0, x1) of row y. Flags are compile-time constants after inlining. */
-static inline void seg(const eaw_auto_level *L, int y, int x0, int x1, int use_n, int use_p)
+static inline __attribute__((always_inline)) void seg(const eaw_auto_level *L, int y, int x0,
+                                                      int x1, int use_n, int use_p)
 {
     enum { T = EAW_AUTO_TILE };
     const int w = L->width, h = L->height, s = L->step;
@@ -93,30 +96,37 @@ static inline void seg(const eaw_auto_level *L, int y, int x0, int x1, int use_n
         for (int dx = -2; dx <= 2; dx++) {
             if (!dx && !dy) continue;
             const float hw = kb3f[dx + 2] * kb3f[dy + 2];
-            const long off = (long)dy * s * w + (long)dx * s;
+            const ptrdiff_t off = (ptrdiff_t)dy * s * w + (ptrdiff_t)dx * s;
             int xa = x0, xb = x1;
             if (dx < 0 && xa < -dx * s) xa = -dx * s;
             if (dx > 0 && xb > w - dx * s) xb = w - dx * s;
+            /* Row pointers at the tap's offset: unit-stride accesses the loop vectorises. */
+            const float *lq = lum + row + off, *lp = lum + row, *ildp = ild + row;
+            const float *vq = val + row + off, *ipp = ipf + row;
+            const float *c0q = c0 + row + off, *c1q = c1 + row + off, *c2q = c2 + row + off;
+            const float *varq = var + row + off;
+            const float *n0p = n0 + row, *n1p = n1 + row, *n2p = n2 + row;
+            const float *n0q = n0 + row + off, *n1q = n1 + row + off, *n2q = n2 + row + off;
+            const float *p0p = p0 + row, *p1p = p1 + row, *p2p = p2 + row;
+            const float *p0q = p0 + row + off, *p1q = p1 + row + off, *p2q = p2 + row + off;
 #pragma omp simd
             for (int x = xa; x < xb; x++) {
-                size_t p = row + x, q = (size_t)((long)p + off);
                 int i = x - x0;
-                float dl = lum[p] - lum[q];
-                float e = (dl < 0 ? -dl : dl) * ild[p];
+                float e = fabsf(lp[x] - lq[x]) * ildp[x];
                 if (use_n) {
-                    float a = n0[p] - n0[q], b = n1[p] - n1[q], c = n2[p] - n2[q];
+                    float a = n0p[x] - n0q[x], b = n1p[x] - n1q[x], c = n2p[x] - n2q[x];
                     e += (a * a + b * b + c * c) * isn;
                 }
                 if (use_p) {
-                    float a = p0[p] - p0[q], b = p1[p] - p1[q], c = p2[p] - p2[q];
-                    e += (a * a + b * b + c * c) * isp * ipf[p];
+                    float a = p0p[x] - p0q[x], b = p1p[x] - p1q[x], c = p2p[x] - p2q[x];
+                    e += (a * a + b * b + c * c) * isp * ipp[x];
                 }
-                float wt = hw * val[q] * kexp_neg(e);
+                float wt = hw * vq[x] * kexp_neg(e);
                 sw[i] += wt;
-                s0[i] += wt * c0[q];
-                s1[i] += wt * c1[q];
-                s2[i] += wt * c2[q];
-                sv[i] += wt * wt * var[q];
+                s0[i] += wt * c0q[x];
+                s1[i] += wt * c1q[x];
+                s2[i] += wt * c2q[x];
+                sv[i] += wt * wt * varq[x];
             }
         }
     }
