@@ -251,7 +251,7 @@ eaw_result eaw_frames_parse(const char *spec, eaw_frames *out, char *err, size_t
                      EAW_FRAMES_MAX);
             return EAW_ERR_ARG;
         }
-        for (long long i = 0; i < count; i += fill ? 1 : step) {
+        for (long long i = 0; adds > 0 && i < count; i += fill ? 1 : step) { /* y1: none */
             if (fill && i % step == 0) continue;
             if (!push(&f, &cap, a + dir * i)) {
                 eaw_frames_free(&f);

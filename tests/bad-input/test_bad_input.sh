@@ -101,6 +101,12 @@ for a in "--levels 0" "--levels -1" "--levels 1e3" "--levels ''" "--threads 0" \
     no_output out.exr
 done
 
+# A fill spec with step 1 names no frame; it used to walk its whole range (2e9 steps: a fuzzing
+# timeout, tests/fuzz/corpus/fuzz_cli/regress-frames-fill-step1).
+ncase=$((ncase + 1))
+expect_exit 2 timeout 10 "$EAWDENOISE" --frames 5-2000000000y1 'f_####.exr' -o 'o_####.exr' &&
+    expect_msg "eawdenoise: --frames: '5-2000000000y1' names no frame" && one_line
+
 [ "$(cat $INPUTS | md5sum)" = "$sum0" ] || fail "an input file changed"
 echo "$ncase bad-input cases, $(wc -l <cases.tsv) corpus files"
 finish
