@@ -104,8 +104,11 @@ done
 # A fill spec with step 1 names no frame; it used to walk its whole range (2e9 steps: a fuzzing
 # timeout, tests/fuzz/corpus/fuzz_cli/regress-frames-fill-step1).
 ncase=$((ncase + 1))
-expect_exit 2 timeout 10 "$EAWDENOISE" --frames 5-2000000000y1 'f_####.exr' -o 'o_####.exr' &&
-    expect_msg "eawdenoise: --frames: '5-2000000000y1' names no frame" && one_line
+expect_exit 2 /usr/bin/time -f '%U' -o cpu.txt timeout 60 "$EAWDENOISE" --frames 5-2147483647y1 \
+    'f_####.exr' -o 'o_####.exr' &&
+    expect_msg "eawdenoise: --frames: '5-2147483647y1' names no frame"
+cpu=$(tail -n 1 cpu.txt)
+awk -v t="$cpu" 'BEGIN { exit !(t < 1.5) }' || fail "--frames A-By1 took $cpu s of CPU"
 
 [ "$(cat $INPUTS | md5sum)" = "$sum0" ] || fail "an input file changed"
 echo "$ncase bad-input cases, $(wc -l <cases.tsv) corpus files"
