@@ -7,7 +7,9 @@ $(BENCH_AUTO): tests/bench/auto/bench_auto.c $(LIBA)
 	$(CC) $(CFLAGS_BASE) $(CFLAGS) -o $@ $< $(LIBA) $(LDLIBS_BASE) $(LDLIBS_CXX)
 
 .PHONY: bench-auto
-bench-auto: $(BENCH_AUTO)
+# Part of `make bench` (mk/bench.part.mk defines its recipe; this only adds a prerequisite).
+bench: bench-auto
+bench-auto: $(BENCH_AUTO) | testdata
 	nice -n 10 $(BENCH_AUTO) --dir $(TESTDATA) $(BENCH_AUTO_ARGS)
 	nice -n 10 $(BENCH_AUTO) --dir $(TESTDATA) --time-1080
 
