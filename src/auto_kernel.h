@@ -87,8 +87,12 @@ static inline __attribute__((always_inline)) void seg(const eaw_auto_level *L, i
     }
     const float *lum = L->lum, *ild = L->ilden, *val = L->valid, *ipf = L->ipfoot;
     const float *c0 = L->in[0], *c1 = L->in[1], *c2 = L->in[2], *var = L->var;
-    const float *n0 = L->normal[0], *n1 = L->normal[1], *n2 = L->normal[2];
-    const float *p0 = L->position[0], *p1 = L->position[1], *p2 = L->position[2];
+    /* An absent guide is never read, but offsetting a NULL pointer is undefined behaviour
+     * (UBSan stops on it): point absent planes at the luminance instead. */
+    const float *n0 = use_n ? L->normal[0] : lum, *n1 = use_n ? L->normal[1] : lum,
+                *n2 = use_n ? L->normal[2] : lum;
+    const float *p0 = use_p ? L->position[0] : lum, *p1 = use_p ? L->position[1] : lum,
+                *p2 = use_p ? L->position[2] : lum;
     const float isn = L->inv_sn2, isp = L->inv_sp2;
     for (int dy = -2; dy <= 2; dy++) {
         int qy = y + dy * s;
