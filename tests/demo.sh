@@ -17,9 +17,11 @@ echo "== channels and mapping (eawdenoise --list)"
 "$BUILD/eawdenoise" --list "$IN" | sed -n '/^mapping/,$p'
 echo "== denoising (eawdenoise -v)"
 "$BUILD/eawdenoise" "$IN" -o "$DIR/denoised.exr" -v
+echo "== denoising with --mode auto (albedo demodulation, variance-guided weights)"
+"$BUILD/eawdenoise" "$IN" -o "$DIR/denoised_auto.exr" --mode auto
 if [ -x "$BUILD/eawdiff" ]; then
-    echo "== error against the reference, before (input) and after (denoised)"
-    "$BUILD/eawdiff" "$REF" "$IN" "$DIR/denoised.exr"
+    echo "== error against the reference: input, literal (default), auto"
+    "$BUILD/eawdiff" "$REF" "$IN" "$DIR/denoised.exr" "$DIR/denoised_auto.exr"
 else
     echo "== (eawdiff not built: no error figures)"
 fi
