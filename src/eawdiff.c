@@ -341,9 +341,9 @@ typedef struct image {
     const float *plane[MAXC];
 } image;
 
-static int trouble(const char *file, const char *what, const char *todo)
+static int trouble(const char *file, const char *what, const char *hint)
 {
-    fprintf(stderr, PROG ": %s: %s%s%s\n", file, what, todo ? "; " : "", todo ? todo : "");
+    fprintf(stderr, PROG ": %s: %s%s%s\n", file, what, hint ? "; " : "", hint ? hint : "");
     return EXIT_TROUBLE;
 }
 
@@ -352,10 +352,10 @@ static int load_image(image *im, const options *o, int side)
     char err[1024] = "";
     eaw_result r = eaw_exr_open(im->path, o->max_memory, &im->f, err, sizeof err);
     if (r != EAW_OK) {
-        const char *todo = r == EAW_ERR_LIMIT ? "raise --max-memory if the file is genuine"
+        const char *hint = r == EAW_ERR_LIMIT ? "raise --max-memory if the file is genuine"
                            : r == EAW_ERR_IO  ? "check the path and permissions"
                                               : "give an OpenEXR image";
-        return trouble(im->path, err[0] ? err : eaw_result_string(r), todo);
+        return trouble(im->path, err[0] ? err : eaw_result_string(r), hint);
     }
     r = select_channels(im->f, o, side, &im->sel, err, sizeof err);
     if (r != EAW_OK) return trouble(im->path, err[0] ? err : eaw_result_string(r), NULL);

@@ -33,10 +33,7 @@ typedef struct reader {
 
 #define EXR_MAGIC 20000630 /* OpenEXR file layout: first 4 bytes, little-endian */
 
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
+void eaw_exr_set_err(char *err, size_t errlen, const char *fmt, ...)
 {
     if (!err || errlen == 0) return;
     va_list ap;
@@ -46,6 +43,8 @@ static void set_err(char *err, size_t errlen, const char *fmt, ...)
     for (char *c = err; *c; c++)
         if (*c == '\n' || *c == '\r') *c = ' ';
 }
+
+#define set_err eaw_exr_set_err
 
 /* Sets the one-line reason and returns the result: for early refusals. */
 #define REFUSE(code, ...)                                                                          \

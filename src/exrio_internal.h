@@ -7,6 +7,11 @@
 
 #include <stdint.h>
 
+/* Formats a one-line reason into err (newlines folded to spaces, so a message from a library
+ * cannot break the "eawdenoise: FILE: reason" line); NULL or empty err is ignored. */
+void eaw_exr_set_err(char *err, size_t errlen, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
 /* Checks parts to be written: sizes against data windows, channel names (unique, <= 255
  * bytes), data present for each channel's type, unique part names, one display window. */
 eaw_result eaw_parts_check(const eaw_part *parts, int nparts, char *err, size_t errlen);
