@@ -12,6 +12,9 @@ FUZZ_BUILD ?= build-fuzz
 FUZZ_CC ?= clang-14
 FUZZ_CXX ?= clang++-14
 FUZZ_SECONDS ?= 60
+# A fixed seed makes a CI run repeatable (same corpus, same mutations); explore with FUZZ_SEED=0
+# (libFuzzer then picks one) and long FUZZ_SECONDS on a workstation.
+FUZZ_SEED ?= 1
 FUZZ_JOBS_NICE ?= nice -n 10
 FUZZ_TARGETS = $(patsubst tests/fuzz/%.c,%,$(filter-out tests/fuzz/replay.c,$(wildcard tests/fuzz/fuzz_*.c)))
 FUZZ_SAN = -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
@@ -57,7 +60,7 @@ fuzz-run: fuzz
 	@set -e; for t in $(FUZZ_TARGETS); do \
 	    mkdir -p $(FUZZ_BUILD)/corpus/$$t $(FUZZ_BUILD)/artifacts; \
 	    echo "fuzz-run: $$t for $(FUZZ_SECONDS) s"; \
-	    rc=0; OMP_NUM_THREADS=1 $(FUZZ_JOBS_NICE) $(FUZZ_BUILD)/$$t -max_total_time=$(FUZZ_SECONDS) \
+	    rc=0; OMP_NUM_THREADS=1 $(FUZZ_JOBS_NICE) $(FUZZ_BUILD)/$$t -max_total_time=$(FUZZ_SECONDS) -seed=$(FUZZ_SEED) \
 	        -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512 -max_len=65536 -close_fd_mask=3 \
 	        -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/artifacts/$$t- \
 	        $(FUZZ_BUILD)/corpus/$$t tests/fuzz/corpus/$$t >$(FUZZ_BUILD)/$$t.log 2>&1 || rc=$$?; \

@@ -498,8 +498,29 @@ static eaw_result decode_part_imf(eaw_exr *f, int pi, const unsigned char *want,
     int *is_uint = malloc(n * sizeof *is_uint);
     void **planes = malloc(n * sizeof *planes);
     eaw_result res = EAW_ERR_NOMEM;
+    uint64_t tile_bytes = 0, part_bytes = 0;
+    if (p->tiled) {
+        /* The C++ TiledInputFile allocates whole-tile buffers from the tile description, which
+         * OpenEXRCore does not clip to the data window for us here: an 850-byte DWAA file
+         * claiming 10000x10000 tiles of a 4x4 image asked for 600 MB (found by fuzz_exr). A
+         * tile is refused when it alone is larger than both the image and 16 MiB. */
+        uint32_t tx = 0, ty = 0;
+        uint64_t bpp = 0;
+        for (int c = 0; c < p->nchannels; c++)
+            bpp += p->channels[c].type == EAW_PIXEL_HALF ? 2u : 4u;
+        if (exr_get_tile_descriptor(((reader *)f->ctx)->ctx, pi, &tx, &ty, NULL, NULL) ==
+            EXR_ERR_SUCCESS)
+            tile_bytes = (uint64_t)tx * ty * bpp;
+        part_bytes = (uint64_t)p->width * (uint64_t)p->height * bpp;
+    }
     if (!eaw_exr_header_fits_file(((reader *)f->ctx)->st.fd, ((reader *)f->ctx)->st.size)) {
         set_err(err, errlen, "corrupt header: an attribute runs past the end of the file");
+        res = EAW_ERR_FORMAT;
+    } else if (tile_bytes > part_bytes && tile_bytes > (16u << 20)) {
+        set_err(err, errlen,
+                "corrupt header: DWA tiles of %.3g MiB each for a %dx%d image (tile size larger "
+                "than the data window)",
+                (double)tile_bytes / (1024.0 * 1024.0), p->width, p->height);
         res = EAW_ERR_FORMAT;
     } else if (names && is_uint && planes) {
         for (int c = 0; c < p->nchannels; c++) {

@@ -46,6 +46,16 @@ done <cases.tsv
 rss=$(tail -n 1 rss.txt)
 [ "$rss" -lt 400000 ] && ok "huge_window.exr refused at $rss KiB max RSS" ||
     fail "huge_window.exr: max RSS $rss KiB"
+# DWA tiles far larger than the image: OpenEXR's C++ reader would allocate 572 MiB per tile
+# buffer for this 850-byte 4x4 file (fuzz_exr, CI); refused before that.
+cp "$ROOT/tests/fuzz/corpus/fuzz_exr/regress-imf-tile-size.exr" bigtile_dwa.exr
+/usr/bin/time -f '%M' -o rss.txt "$EAWDENOISE" bigtile_dwa.exr -o out.exr 2>/dev/null
+bad 1 bigtile_dwa.exr "corrupt header: DWA tiles of 572 MiB each for a 4x4 image" \
+    bigtile_dwa.exr -o out.exr
+no_output out.exr
+rss=$(tail -n 1 rss.txt)
+[ "$rss" -lt 400000 ] && ok "bigtile_dwa.exr refused at $rss KiB max RSS" ||
+    fail "bigtile_dwa.exr: max RSS $rss KiB"
 # good.exr decodes to 48x40x9 floats = 67.5 KiB.
 bad 1 good.exr "data window 48x40 needs 6.44e-05 GiB, above --max-memory 3.05e-05 GiB" \
     good.exr -o out.exr --max-memory 32K
