@@ -326,6 +326,15 @@ eaw_result eaw_aov_detect_one(const eaw_exr *f, eaw_aov_kind kind, const char *p
     return EAW_ERR_CHANNELS;
 }
 
+int eaw_aov_find_rgb(const eaw_exr *f, const char *layer, const char *const names[],
+                     eaw_aov_ref *ref)
+{
+    ref_clear(ref);
+    for (int i = 0; names[i]; i++)
+        if (try_pass(f, EAW_AOV_ALBEDO, layer ? layer : "", names[i], ref)) return 1;
+    return 0;
+}
+
 int eaw_aov_channel_names(const eaw_exr *f, const eaw_aov_ref *ref, const char *names[3])
 {
     if (!ref || ref->part < 0) return 0;

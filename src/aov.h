@@ -56,6 +56,11 @@ eaw_result eaw_aov_detect(const eaw_exr *f, const eaw_aov_overrides *ov, eaw_aov
 eaw_result eaw_aov_detect_one(const eaw_exr *f, eaw_aov_kind kind, const char *pass,
                               eaw_aov_ref *ref, char *err, size_t errlen);
 
+/* The first of names[] (NULL-terminated: a pass's 3.x short and 4.x long names) found as R,G,B
+ * in layer of f; 1 and ref filled when found, else 0. For Blender's light and colour passes. */
+int eaw_aov_find_rgb(const eaw_exr *f, const char *layer, const char *const names[],
+                     eaw_aov_ref *ref);
+
 /* --list: the parts, their passes and channel types, then the mapping. */
 void eaw_aov_print(FILE *out, const eaw_exr *f, const eaw_aov_map *map);
 

@@ -93,7 +93,8 @@ struct eaw_denoise_job {
     eaw_image_meta meta; /* of the colour input: kept by the output */
     eaw_colorspace *cs;  /* --colorspace, or NULL */
     float *background;   /* auto mode: 1 where Depth says there is no geometry (owned) */
-    float *emission[3];  /* auto mode: Emit + Env of the colour's layer (owned) */
+    float *emission[3];  /* auto mode and --passes: Emit + Env of the colour's layer (owned) */
+    eaw_passes passes;   /* --passes: the light passes and their filtered planes */
 };
 
 void eaw_denoise_job_free(eaw_denoise_job *j)
@@ -107,6 +108,7 @@ void eaw_denoise_job_free(eaw_denoise_job *j)
     free(j->background);
     for (int i = 0; i < 3; i++)
         free(j->emission[i]);
+    eaw_passes_free(&j->passes);
     free(j);
 }
 
@@ -135,7 +137,7 @@ static eaw_result background_from_depth(eaw_denoise_job *j, const float *depth, 
 /* Auto mode: Blender's noise-free emission passes of the colour's layer (3.x Emit/Env, 4.x
  * Emission/Environment), summed into j->emission; absent passes are no error. */
 static eaw_result load_emission(eaw_denoise_job *j, eaw_exr *in, int part, const char *layer,
-                                char *err, size_t errlen)
+                                int found[2], char *err, size_t errlen)
 {
     static const char *const passes[2][2] = {{"Emit", "Emission"}, {"Env", "Environment"}};
     size_t n = (size_t)j->frame.width * (size_t)j->frame.height;
@@ -150,6 +152,7 @@ static eaw_result load_emission(eaw_denoise_job *j, eaw_exr *in, int part, const
                 if (eaw_exr_find(&in->parts[part], nm[c]) < 0) names[0] = NULL;
             }
             if (!names[0]) continue;
+            if (found) found[k] = 1;
             eaw_result r = eaw_exr_load(in, part, names, 3, err, errlen);
             if (r != EAW_OK) return r;
             for (int c = 0; c < 3; c++) {
@@ -251,6 +254,10 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
         st->map_file[k] = o->aov_file[k];
     }
     *errfile = o->input;
+    if (o->passes) {
+        r = eaw_passes_detect(in, st->map.layer, &j->passes, &st->passes, err, errlen);
+        if (r != EAW_OK) goto fail;
+    }
     if (o->list_out) {
         eaw_aov_print(o->list_out, in, &st->map);
         for (int k = 1; k < EAW_AOV_COUNT; k++)
@@ -273,7 +280,8 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
         /* One decode per part for every channel used: each eaw_exr_load call inflates every
          * chunk of the part again, whatever channels it keeps. */
         for (int p = 0; p < in->nparts; p++) {
-            const char *names[3 * EAW_AOV_COUNT];
+            enum { MAXN = 3 * (EAW_AOV_COUNT + EAW_LIGHT_COUNT + EAW_LIGHT_GROUPS) };
+            const char *names[MAXN];
             int n = 0;
             for (int k = 0; k < EAW_AOV_COUNT; k++) {
                 const eaw_aov_ref *ref = &st->map.aov[k];
@@ -284,6 +292,7 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
                 if (k == EAW_AOV_ALPHA && !o->output) continue;
                 n += eaw_aov_channel_names(in, ref, names + n);
             }
+            if (o->passes) n = eaw_passes_channel_names(in, &j->passes, p, names, n, MAXN);
             if (!n) continue;
             r = eaw_exr_load(in, p, names, n, err, errlen);
             if (r != EAW_OK) goto fail;
@@ -316,8 +325,16 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
             snprintf(st->map_names[k][i], sizeof st->map_names[k][i], "%s", names[i]);
     }
     *errfile = o->input;
-    if (o->params.mode == EAW_MODE_AUTO) {
-        r = load_emission(j, in, st->map.aov[EAW_AOV_COLOR].part, st->map.layer, err, errlen);
+    if (o->params.mode == EAW_MODE_AUTO || o->passes) {
+        int found[2] = {0, 0};
+        r = load_emission(j, in, st->map.aov[EAW_AOV_COLOR].part, st->map.layer, found, err,
+                          errlen);
+        if (r != EAW_OK) goto fail;
+        st->passes.has_emit = found[0];
+        st->passes.has_env = found[1];
+    }
+    if (o->passes) {
+        r = eaw_passes_bind(in, &j->passes, err, errlen);
         if (r != EAW_OK) goto fail;
     }
     {
@@ -339,6 +356,11 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
         if (r != EAW_OK) goto fail;
         if (!j->meta.colorspace[0]) /* the output is in that space too: say so */
             snprintf(j->meta.colorspace, sizeof j->meta.colorspace, "%s", o->colorspace);
+    }
+    if (o->passes) {
+        r = eaw_passes_check(&j->passes, frame->color, (const float *const *)j->emission,
+                             (size_t)st->width * (size_t)st->height, &st->passes, err, errlen);
+        if (r != EAW_OK) goto fail;
     }
     st->t_read = now() - t0;
     st->t_total = now() - t0;
@@ -366,7 +388,15 @@ eaw_result eaw_denoise_filter(eaw_denoise_job *j, char *err, size_t errlen, cons
             return EAW_ERR_NOMEM;
         }
     }
-    eaw_result r = eaw_filter(&j->frame, j->out, &o->params, &st->report);
+    eaw_result r;
+    if (o->passes) {
+        r = eaw_passes_run(&j->passes, &j->frame, (const float *const *)j->emission, &o->params,
+                           o->pass_sigma, j->out, &st->passes, &st->report, err, errlen);
+        if (r != EAW_OK) return r;
+        st->t_filter = now() - t1;
+        return EAW_OK;
+    }
+    r = eaw_filter(&j->frame, j->out, &o->params, &st->report);
     if (r != EAW_OK) {
         snprintf(err, errlen, "filter failed: %s", eaw_result_string(r));
         return r;
@@ -423,8 +453,9 @@ eaw_result eaw_denoise_write(eaw_denoise_job *j, char *err, size_t errlen, const
             int is_alpha = part == a->part && ch == a->chan[0];
             if (o->only_color && is_color < 0 && !is_alpha) continue;
             eaw_channel cc = src->channels[ch];
-            if (is_color >= 0) {
-                cc.data = j->out[is_color];
+            const float *pass = o->passes ? eaw_passes_output(&j->passes, part, ch) : NULL;
+            if (is_color >= 0 || pass) {
+                cc.data = is_color >= 0 ? j->out[is_color] : (float *)pass;
                 cc.udata = NULL;
                 cc.type = o->half ? EAW_PIXEL_HALF : EAW_PIXEL_FLOAT;
                 if (!o->half && src->channels[ch].type == EAW_PIXEL_HALF)
@@ -528,6 +559,7 @@ void eaw_denoise_json(FILE *out, const eaw_denoise_opts *o, const eaw_denoise_st
                 r->terms_skipped & 1 ? "true" : "false", r->terms_skipped & 2 ? "true" : "false",
                 r->terms_skipped & 4 ? "true" : "false", p->levels - r->levels_run);
     }
+    eaw_passes_json(out, &st->passes);
     fputs(", \"seconds\": {\"read\": ", out);
     eaw_json_num(out, st->t_read);
     fputs(", \"filter\": ", out);

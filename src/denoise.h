@@ -7,6 +7,7 @@
 #include "aov.h"
 #include "eaw.h"
 #include "exrio.h"
+#include "passes.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -28,6 +29,9 @@ typedef struct eaw_denoise_opts {
     int preview_compare;               /* --preview-compare: noisy | denoised */
     const char *ocio, *display, *view; /* the preview's OCIO config and view; NULL = defaults */
     const char *colorspace;            /* --colorspace of the colour input and output, NULL = linear */
+    /* --passes (passes.h): filter Blender's light passes apart, recombine them into the colour. */
+    int passes;
+    float pass_sigma[EAW_LIGHT_COUNT]; /* --pass-sigma; 0 = the mode's colour sigma */
 } eaw_denoise_opts;
 
 void eaw_denoise_opts_default(eaw_denoise_opts *o);
@@ -39,6 +43,7 @@ typedef struct eaw_denoise_stats {
     eaw_aov_map map;
     char map_names[EAW_AOV_COUNT][3][256]; /* channel names used, "" = absent */
     const char *map_file[EAW_AOV_COUNT];   /* which file each AOV came from */
+    eaw_passes_report passes;              /* --passes; report is then the first filtered pass's */
 } eaw_denoise_stats;
 
 /* Runs one frame. On failure, err holds a one-line reason and *errfile the path it concerns. */

@@ -45,6 +45,10 @@ static void usage(FILE *out)
           "      --variance-estimator moments|mad  auto, without a variance AOV (default moments)\n"
           "      --no-skip            auto: filter every pixel (no noise-free/tile/term skips)\n"
           "      --isa NAME           auto, reference, scalar, avx2, avx512 (default auto)\n"
+          "      --passes             filter Blender's light passes (DiffDir ... TransInd) apart\n"
+          "                           and recombine them into the colour (see PASSES)\n"
+          "      --pass-sigma P=S[,P=S...]  with --passes: colour sigma of light pass P\n"
+          "                           (literal: --sigma-color, auto: --sigma-luminance)\n"
           "  -j, --threads N          worker threads (default: all cores)\n"
           "\n"
           "Channels (detected; these override):\n"
@@ -240,6 +244,9 @@ enum {
     OPT_LDR,
 };
 
+/* --passes (passes.c). */
+enum { OPT_PASSES = 1300, OPT_PASS_SIGMA };
+
 /* Auto mode (auto.c). */
 enum { OPT_SIGMA_L = 1200, OPT_AUTO_SIGMA_N, OPT_POS_SCALE, OPT_VAR_EST, OPT_NO_SKIP };
 
@@ -256,6 +263,8 @@ static const struct option long_opts[] = {
     {"position-scale", required_argument, 0, OPT_POS_SCALE},
     {"variance-estimator", required_argument, 0, OPT_VAR_EST},
     {"no-skip", no_argument, 0, OPT_NO_SKIP},
+    {"passes", no_argument, 0, OPT_PASSES},
+    {"pass-sigma", required_argument, 0, OPT_PASS_SIGMA},
     {"threads", required_argument, 0, 'j'},
     {"layer", required_argument, 0, OPT_LAYER},
     {"color", required_argument, 0, OPT_COLOR},
@@ -326,6 +335,7 @@ static void print_verbose(const eaw_denoise_opts *o, const eaw_denoise_stats *st
                 r->position_footprint, vs[r->variance_source & 3], r->pixels_background,
                 r->pixels_noise_free, r->tiles_skipped, r->tiles_total, r->terms_skipped);
     }
+    eaw_passes_print(stderr, &st->passes);
     if (st->report.nonfinite_in)
         fprintf(stderr, "  non-finite colour samples in the input: %lld\n",
                 st->report.nonfinite_in);
@@ -348,7 +358,7 @@ static int parse_args(int argc, char **argv, cli *out)
 {
     eaw_denoise_opts o;
     eaw_denoise_opts_default(&o);
-    int verbose = 0, quiet = 0, json = 0, list = 0;
+    int verbose = 0, quiet = 0, json = 0, list = 0, pass_sigma_given = 0;
     const char *output = NULL, *oidn_input = NULL; /* --hdr/--ldr FILE */
     memset(out, 0, sizeof *out);
     out->shard_n = 1;
@@ -393,6 +403,16 @@ static int parse_args(int argc, char **argv, cli *out)
             break;
         case OPT_NO_SKIP:
             o.params.no_skip = 1;
+            break;
+        case OPT_PASSES:
+            o.passes = 1;
+            break;
+        case OPT_PASS_SIGMA:
+            if (eaw_pass_sigma_parse(optarg, o.pass_sigma, err, sizeof err) != EAW_OK) {
+                fprintf(stderr, PROG ": %s; see '" PROG " --help'\n", err);
+                return EXIT_USAGE;
+            }
+            pass_sigma_given = 1;
             break;
         case 'j':
             if (!parse_int("--threads", optarg, 1, 1024, &o.params.threads)) return EXIT_USAGE;
@@ -565,6 +585,8 @@ static int parse_args(int argc, char **argv, cli *out)
         return usage_error("one input at a time; '%s' is extra%s",
                            argv[oidn_input ? optind : optind + 1], "");
     o.input = oidn_input ? oidn_input : argv[optind];
+    if (pass_sigma_given && !o.passes)
+        return usage_error("--pass-sigma needs --passes%s%s", "", "");
     if (o.preview_compare && !o.preview)
         return usage_error("--preview-compare needs --preview FILE.png%s%s", "", "");
     if (output && !eaw_pattern_has_token(output) &&
