@@ -27,6 +27,10 @@
  *     its colour: c_{i+1}(p) = c_i(p) (the edge-stopping distance is undefined for every q);
  *   * report->nonfinite_in counts the non-finite input colour samples (per channel).
  *   So a NaN never spreads: it is either replaced from finite data or stays where it was.
+ * - Colour distance EAW_COLOR_DISTANCE_LOG: w_c = exp(-|T(c_i(p)) - T(c_i(q))|^2 / σ_c^2),
+ *   T(c) = sign(c) log(1 + |c|) per channel on the current level's (finite) colour; the
+ *   weighted mean is still of the linear c_i, and the non-finite rules are unchanged (T is
+ *   only ever applied to finite colour).
  * - The normal term divides by s^2 σ_n^2 as the seed's GLSL does; guide differences
  *   P(p) - P(q) are taken directly between the stored values, so large world positions
  *   (1e6 and more) lose nothing beyond the float quantisation already in the input.
@@ -56,6 +60,12 @@ static double dist2f(const float *const pl[3], size_t a, size_t b)
     return s;
 }
 
+/* T(c) = sign(c) log(1 + |c|), the log colour distance's compression. */
+static double tlog(double c)
+{
+    return c < 0 ? -log1p(-c) : log1p(c);
+}
+
 /* One level of the literal filter: src -> dst (double planes), step s. */
 static void reference_level(const eaw_job *job, double *const src[3], double *const dst[3],
                             long long s)
@@ -69,7 +79,9 @@ static void reference_level(const eaw_job *job, double *const src[3], double *co
     for (long long y = 0; y < h; y++) {
         for (long long x = 0; x < w; x++) {
             size_t p = (size_t)(y * w + x);
-            double cp[3] = {src[0][p], src[1][p], src[2][p]};
+            double cp[3] = {src[0][p], src[1][p], src[2][p]}, gp[3];
+            for (int c = 0; c < 3; c++)
+                gp[c] = job->color_log ? tlog(cp[c]) : cp[c];
             int centre_finite = isfinite(cp[0]) && isfinite(cp[1]) && isfinite(cp[2]);
             int guide_bad = (job->normal && !finite3(job->normal, p)) ||
                             (job->position && !finite3(job->position, p));
@@ -103,8 +115,10 @@ static void reference_level(const eaw_job *job, double *const src[3], double *co
                             double wc = 1, wn = 1, wp = 1;
                             if (job->use_color) {
                                 double d2 = 0;
-                                for (int c = 0; c < 3; c++)
-                                    d2 += (cp[c] - cq[c]) * (cp[c] - cq[c]);
+                                for (int c = 0; c < 3; c++) {
+                                    double g = job->color_log ? tlog(cq[c]) : cq[c];
+                                    d2 += (gp[c] - g) * (gp[c] - g);
+                                }
                                 wc = exp(-d2 / sc2);
                             }
                             if (job->normal) wn = exp(-dist2f(job->normal, p, q) / sn2);
@@ -213,6 +227,9 @@ eaw_result eaw_filter(const eaw_frame *frame, float *const out[3], const eaw_par
     if (!sigma_ok(params->sigma_color) || !sigma_ok(params->sigma_normal) ||
         !sigma_ok(params->sigma_position) || params->threads < 0)
         return EAW_ERR_ARG;
+    if (params->color_distance != EAW_COLOR_DISTANCE_LINEAR &&
+        params->color_distance != EAW_COLOR_DISTANCE_LOG)
+        return EAW_ERR_ARG;
     size_t n = (size_t)frame->width * (size_t)frame->height;
     if (n / (size_t)frame->width != (size_t)frame->height || n > SIZE_MAX / (6 * sizeof(double)))
         return EAW_ERR_ARG;
@@ -241,6 +258,7 @@ eaw_result eaw_filter(const eaw_frame *frame, float *const out[3], const eaw_par
     job.levels = params->levels;
     job.threads = params->threads > 0 ? params->threads : omp_get_max_threads();
     job.use_color = isfinite(params->sigma_color);
+    job.color_log = job.use_color && params->color_distance == EAW_COLOR_DISTANCE_LOG;
     job.sigma_c = params->sigma_color;
     job.sigma_n = params->sigma_normal;
     job.sigma_p = params->sigma_position;

@@ -12,6 +12,7 @@ typedef struct eaw_job {
     const float *const *normal;         /* the frame's normal planes; NULL when the term is off */
     const float *const *position;       /* the frame's position planes; NULL when the term is off */
     int use_color;                      /* 0 when σ_c = INFINITY */
+    int color_log;                      /* w_c on T(c) = sign(c) log(1+|c|) (use_color only) */
     double sigma_c, sigma_n, sigma_p;
     float *const *out;
     long long nonfinite_in; /* set by a path that counts them while it runs; else -1 */
@@ -26,6 +27,7 @@ typedef struct eaw_level {
     long long s;       /* step 2^i */
     int scan;          /* also report non-finite centre colour and guides (level 0) */
     const float *c[3]; /* colour c_i (non-finite samples replaced by 0 when ok is set) */
+    const float *g[3]; /* what w_c measures: T(c_i) in log mode, else g[k] == c[k] */
     const float *ok;   /* NULL, or per pixel 1 = colour finite, 0 = not (weight dropped) */
     const float *n[3]; /* normal planes, NULL when the term is off */
     const float *p[3]; /* position planes, NULL when the term is off */

@@ -116,18 +116,21 @@ typedef struct rowctx {
 } rowctx;
 
 typedef struct centre {
-    vf c[3], n[3], p[3], ok;
+    vf c[3], g[3], n[3], p[3], ok; /* g: the colour distance's T(c), when UG */
     vf sw, s[3];
     vf chk; /* NaN where a centre input is not finite (L->scan only) */
 } centre;
 
-static ALWAYS_INLINE void load_centre(const rowctx *R, centre *C, long long x0, int part, int hn,
-                                      int hp, int hok)
+static ALWAYS_INLINE void load_centre(const rowctx *R, centre *C, long long x0, int part, int ug,
+                                      int hn, int hp, int hok)
 {
     const eaw_level *L = R->L;
     for (int ch = 0; ch < 3; ch++) {
         const long long o = R->yo;
         C->c[ch] = part ? load_part(L->c[ch] + o, x0, R->w) : V_LOAD(L->c[ch] + o + x0);
+        C->g[ch] = !ug    ? C->c[ch]
+                   : part ? load_part(L->g[ch] + o, x0, R->w)
+                          : V_LOAD(L->g[ch] + o + x0);
         C->n[ch] = !hn    ? V_SET1(0.0f)
                    : part ? load_part(L->n[ch] + o, x0, R->w)
                           : V_LOAD(L->n[ch] + o + x0);
@@ -155,9 +158,9 @@ static ALWAYS_INLINE void accumulate(centre *C, vf wt, const vf q[3])
 }
 
 /* Forward tap k of lanes x0..: computes and stores W_k; accumulates it when acc.
- * CK: the tap or the lanes may leave the image (checked and masked). */
+ * CK: the tap or the lanes may leave the image (checked and masked). ug: w_c reads L->g. */
 static ALWAYS_INLINE void tap_fwd(const rowctx *R, centre *C, long long x0, int k, const int CK,
-                                  int part0, int uc, int hn, int hp, int hok, int acc)
+                                  int part0, int uc, int ug, int hn, int hp, int hok, int acc)
 {
     const eaw_level *L = R->L;
     const int dy = FDY[k];
@@ -173,7 +176,14 @@ static ALWAYS_INLINE void tap_fwd(const rowctx *R, centre *C, long long x0, int 
     vf t = V_SET1(eaw_log2h[dy + 2][FDX[k] + 2]);
     for (int ch = 0; ch < 3; ch++)
         qc[ch] = part ? load_part(L->c[ch] + ro, qa, R->w) : V_LOAD(L->c[ch] + ro + qa);
-    if (uc) t = V_FNMA(V_SET1(L->kc), dist3(C->c, qc), t);
+    if (uc && ug) {
+        vf qg[3];
+        for (int ch = 0; ch < 3; ch++)
+            qg[ch] = part ? load_part(L->g[ch] + ro, qa, R->w) : V_LOAD(L->g[ch] + ro + qa);
+        t = V_FNMA(V_SET1(L->kc), dist3(C->g, qg), t);
+    } else if (uc) {
+        t = V_FNMA(V_SET1(L->kc), dist3(C->c, qc), t);
+    }
     if (hn) {
         for (int ch = 0; ch < 3; ch++)
             qn[ch] = part ? load_part(L->n[ch] + ro, qa, R->w) : V_LOAD(L->n[ch] + ro + qa);
@@ -229,14 +239,14 @@ static ALWAYS_INLINE vf finish(const rowctx *R, centre *C, long long x0, long lo
 }
 
 /* Interior lanes x0..x0+VW-1: every tap inside, nothing checked, fully unrolled. */
-static ALWAYS_INLINE vf pixels_inside(const rowctx *R, long long x0, const int UC, const int HN,
-                                      const int HP)
+static ALWAYS_INLINE vf pixels_inside(const rowctx *R, long long x0, const int UC, const int UG,
+                                      const int HN, const int HP)
 {
     centre C;
-    load_centre(R, &C, x0, 0, HN, HP, 0);
+    load_centre(R, &C, x0, 0, UG, HN, HP, 0);
 #pragma GCC unroll 12
     for (int k = 0; k < 12; k++)
-        tap_fwd(R, &C, x0, k, 0, 0, UC, HN, HP, 0, 1);
+        tap_fwd(R, &C, x0, k, 0, 0, UC, UG, HN, HP, 0, 1);
 #pragma GCC unroll 12
     for (int k = 0; k < 12; k++)
         tap_bwd(R, &C, x0, k, 0);
@@ -250,11 +260,11 @@ __attribute__((noinline)) static vf pixels_border(const rowctx *R, long long x0,
 {
     const eaw_level *L = R->L;
     const int hn = L->n[0] != NULL, hp = L->p[0] != NULL, uc = L->kc > 0, hok = L->ok != NULL;
-    const int part0 = x0 + VW > R->w;
+    const int ug = L->g[0] != L->c[0], part0 = x0 + VW > R->w;
     centre C;
-    load_centre(R, &C, x0, part0, hn, hp, hok);
+    load_centre(R, &C, x0, part0, ug, hn, hp, hok);
     for (int k = 0; k < 12; k++)
-        tap_fwd(R, &C, x0, k, 1, part0, uc, hn, hp, hok, acc);
+        tap_fwd(R, &C, x0, k, 1, part0, uc, ug, hn, hp, hok, acc);
     if (!acc) return V_SET1(0.0f);
     for (int k = 0; k < 12; k++)
         tap_bwd(R, &C, x0, k, 1);
@@ -307,8 +317,8 @@ static void refill(const eaw_level *L, eaw_ring *G, long long y, int slot)
     G->row[slot] = y;
 }
 
-static ALWAYS_INLINE int row_body(const rowctx *R, const int UC, const int HN, const int HP,
-                                  const int INSIDE)
+static ALWAYS_INLINE int row_body(const rowctx *R, const int UC, const int UG, const int HN,
+                                  const int HP, const int INSIDE)
 {
     const long long w = R->w, s = R->s;
     const long long xlo = 2 * s < w ? 2 * s : w, xhi = w - 2 * s;
@@ -318,7 +328,7 @@ static ALWAYS_INLINE int row_body(const rowctx *R, const int UC, const int HN, c
         acc = acc + pixels_border(R, x0, 1);
     if (INSIDE)
         for (; x0 + VW <= xhi; x0 += VW)
-            acc = acc + pixels_inside(R, x0, UC, HN, HP);
+            acc = acc + pixels_inside(R, x0, UC, UG, HN, HP);
     for (; x0 < w; x0 += VW)
         acc = acc + pixels_border(R, x0, 1);
     float a[VW];
@@ -349,12 +359,13 @@ int ROW_FN(const eaw_level *L, int y, eaw_ring *G)
     rowctx R;
     rowctx_init(&R, L, G, y, slot, slots);
     G->row[slot] = y;
-    if (L->ok) return row_body(&R, 0, 0, 0, 0);
+    if (L->ok) return row_body(&R, 0, 0, 0, 0, 0);
     const int UC = L->kc > 0, HN = L->n[0] != NULL, HP = L->p[0] != NULL;
-    switch (UC | HN << 1 | HP << 2) {
+    const int UG = UC && L->g[0] != L->c[0]; /* log colour distance */
+    switch (UC | HN << 1 | HP << 2 | UG << 3) {
 #define CASE(k)                                                                                    \
     case k:                                                                                        \
-        return row_body(&R, k & 1, (k >> 1) & 1, (k >> 2) & 1, 1);
+        return row_body(&R, k & 1, (k >> 3) & 1, (k >> 1) & 1, (k >> 2) & 1, 1);
         CASE(0)
         CASE(1)
         CASE(2)
@@ -363,6 +374,10 @@ int ROW_FN(const eaw_level *L, int y, eaw_ring *G)
         CASE(5)
         CASE(6)
         CASE(7)
+        CASE(9)
+        CASE(11)
+        CASE(13)
+        CASE(15)
 #undef CASE
     }
     return 1;

@@ -68,6 +68,14 @@ typedef enum eaw_isa {
 
 const char *eaw_isa_name(eaw_isa isa);
 
+/* The space of the colour distance in w_c (EAW_MODE_LITERAL). LOG measures it on
+ * T(c) = sign(c) log(1 + |c|) of the current level's linear colour, so that highlights do not
+ * dominate the weight on HDR input; the filtered values stay linear either way. */
+typedef enum eaw_color_distance {
+    EAW_COLOR_DISTANCE_LINEAR = 0, /* |c(p) - c(q)|^2, the DESIGN contract (default) */
+    EAW_COLOR_DISTANCE_LOG = 1     /* |T(c(p)) - T(c(q))|^2 */
+} eaw_color_distance;
+
 /* Filter parameters. Sigmas are the standard deviations σ of the DESIGN contract; the seed
  * GLSL's c_phi/n_phi/p_phi are σ². A sigma of INFINITY disables that term (its AOV is then
  * ignored); a sigma <= 0 or NaN is EAW_ERR_ARG. */
@@ -87,6 +95,7 @@ typedef struct eaw_params {
     float position_scale;    /* σ_p = position_scale * step * local pixel footprint */
     int variance_estimator;  /* without a variance AOV: 1 local moments, 2 tile MAD */
     int no_skip;             /* 1: evaluate every pixel (for testing the skips) */
+    eaw_color_distance color_distance; /* EAW_MODE_LITERAL; default LINEAR */
 } eaw_params;
 
 void eaw_params_default(eaw_params *p);

@@ -34,6 +34,8 @@ static void usage(FILE *out)
           "      --sigma-normal S     normal sigma, divided by the step (default 0.1)\n"
           "      --sigma-position S   position sigma, in scene units (default 1)\n"
           "                           a sigma of 'inf' switches that term off\n"
+          "      --color-distance linear|log  literal: colour distance on c (default) or on\n"
+          "                           sign(c) log(1+|c|), so highlights weigh less\n"
           "      --mode literal       the seed's filter exactly (default)\n"
           "      --mode auto          albedo demodulation, variance-guided weights and automatic\n"
           "                           sigmas (SVGF-style; see AUTO MODE in eawdenoise(1))\n"
@@ -244,6 +246,9 @@ enum {
     OPT_LDR,
 };
 
+/* --color-distance (atrous.c). */
+enum { OPT_COLOR_DISTANCE = 1400 };
+
 /* --passes (passes.c). */
 enum { OPT_PASSES = 1300, OPT_PASS_SIGMA };
 
@@ -256,6 +261,8 @@ static const struct option long_opts[] = {
     {"sigma-colour", required_argument, 0, OPT_SIGMA_C},
     {"sigma-normal", required_argument, 0, OPT_SIGMA_N},
     {"sigma-position", required_argument, 0, OPT_SIGMA_P},
+    {"color-distance", required_argument, 0, OPT_COLOR_DISTANCE},
+    {"colour-distance", required_argument, 0, OPT_COLOR_DISTANCE},
     {"mode", required_argument, 0, OPT_MODE},
     {"isa", required_argument, 0, OPT_ISA},
     {"sigma-luminance", required_argument, 0, OPT_SIGMA_L},
@@ -320,10 +327,12 @@ static void print_verbose(const eaw_denoise_opts *o, const eaw_denoise_stats *st
         fputc('\n', stderr);
     }
     fprintf(stderr,
-            "  params    mode %s, %d levels, sigma colour %g, normal %g, position %g, isa %s\n",
+            "  params    mode %s, %d levels, sigma colour %g, normal %g, position %g, isa %s, "
+            "colour distance %s\n",
             o->params.mode == EAW_MODE_LITERAL ? "literal" : "auto", o->params.levels,
             st->report.sigma_color, st->report.sigma_normal, st->report.sigma_position,
-            eaw_isa_name(st->report.isa_used));
+            eaw_isa_name(st->report.isa_used),
+            o->params.color_distance == EAW_COLOR_DISTANCE_LOG ? "log" : "linear");
     if (o->params.mode == EAW_MODE_AUTO) {
         static const char *const vs[] = {"none", "variance AOV", "local moments", "tile MAD"};
         const eaw_report *r = &st->report;
@@ -420,6 +429,15 @@ static int parse_args(int argc, char **argv, cli *out)
             break;
         case OPT_SIGMA_C:
             if (!parse_sigma("--sigma-color", optarg, &o.params.sigma_color)) return EXIT_USAGE;
+            break;
+        case OPT_COLOR_DISTANCE:
+            if (strcmp(optarg, "linear") == 0)
+                o.params.color_distance = EAW_COLOR_DISTANCE_LINEAR;
+            else if (strcmp(optarg, "log") == 0)
+                o.params.color_distance = EAW_COLOR_DISTANCE_LOG;
+            else
+                return usage_error("--color-distance: '%s' is neither 'linear' nor 'log'%s",
+                                   optarg, "");
             break;
         case OPT_SIGMA_N:
             if (!parse_sigma("--sigma-normal", optarg, &o.params.sigma_normal)) return EXIT_USAGE;
@@ -585,6 +603,10 @@ static int parse_args(int argc, char **argv, cli *out)
         return usage_error("one input at a time; '%s' is extra%s",
                            argv[oidn_input ? optind : optind + 1], "");
     o.input = oidn_input ? oidn_input : argv[optind];
+    if (o.params.color_distance == EAW_COLOR_DISTANCE_LOG && o.params.mode != EAW_MODE_LITERAL)
+        return usage_error("--color-distance log needs --mode literal (auto mode has its own "
+                           "luminance weight)%s%s",
+                           "", "");
     if (pass_sigma_given && !o.passes)
         return usage_error("--pass-sigma needs --passes%s%s", "", "");
     if (o.preview_compare && !o.preview)

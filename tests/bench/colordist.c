@@ -6,7 +6,8 @@
  * The filter here is the DESIGN contract evaluated literally in double (as atrous.c's reference
  * loop), except that w_c = exp(-|T(c_i(p)) - T(c_i(q))|^2 / sigma_c^2) with T applied to the
  * current level's linear colour; the averaged values stay linear. With T = identity it must
- * equal eaw_filter(EAW_ISA_REFERENCE): the first line printed checks that. */
+ * equal eaw_filter(EAW_ISA_REFERENCE), and with T = log that with EAW_COLOR_DISTANCE_LOG on the
+ * reference and the fast path: the first lines printed check that (exit 1 when they differ). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -160,14 +161,36 @@ int main(int argc, char **argv)
     eaw_frame fr0 = {.width = w, .height = h};
     for (int i = 0; i < 3; i++)
         fr0.color[i] = pn[0][i], fr0.normal[i] = pn[1][i], fr0.position[i] = pn[2][i];
-    eaw_filter(&fr0, chk, &p, NULL);
-    filter(w, h, pn[0], pn[1], pn[2], p.levels, p.sigma_color, p.sigma_normal, p.sigma_position, 0,
-           out);
-    double md = 0;
+    double lo = INFINITY, hi = -INFINITY, worst = 0;
     for (int k = 0; k < 3; k++)
         for (size_t i = 0; i < n; i++)
-            md = fmax(md, fabs((double)out[k][i] - chk[k][i]) / fmax(1e-6, fabs(chk[k][i])));
-    printf("# identity vs eaw_filter reference: max rel diff %.3g\n", md);
+            lo = fmin(lo, pn[0][k][i]), hi = fmax(hi, pn[0][k][i]);
+    /* Library against this file's loop: identity and reference, log and reference, log and the
+     * fast path (whose bound is 1e-5 of the image range, issue 5). */
+    static const struct {
+        int dist;
+        eaw_isa isa;
+        float sc;
+    } cmp[] = {
+        {0, EAW_ISA_REFERENCE, 1.0f}, {1, EAW_ISA_REFERENCE, 0.25f}, {1, EAW_ISA_AUTO, 0.25f}};
+    for (size_t j = 0; j < sizeof cmp / sizeof cmp[0]; j++) {
+        p.isa = cmp[j].isa;
+        p.sigma_color = cmp[j].sc;
+        p.color_distance = cmp[j].dist ? EAW_COLOR_DISTANCE_LOG : EAW_COLOR_DISTANCE_LINEAR;
+        eaw_report rep;
+        eaw_filter(&fr0, chk, &p, &rep);
+        filter(w, h, pn[0], pn[1], pn[2], p.levels, p.sigma_color, p.sigma_normal, p.sigma_position,
+               cmp[j].dist, out);
+        double md = 0;
+        for (int k = 0; k < 3; k++)
+            for (size_t i = 0; i < n; i++)
+                md = fmax(md, fabs((double)out[k][i] - chk[k][i]));
+        md /= hi - lo;
+        printf("# %s sigma_c %g vs eaw_filter %s: max diff %.3g of the range\n",
+               cmp[j].dist ? "log" : "identity", cmp[j].sc, eaw_isa_name(rep.isa_used), md);
+        worst = fmax(worst, md);
+    }
+    eaw_params_default(&p);
     double rel, ssim;
     score(pr[0], (float *const *)pn[0], w, h, &rel, &ssim);
     printf("# %s: noisy input relMSE %.5f SSIM %.4f\n", argv[1], rel, ssim);
@@ -181,5 +204,5 @@ int main(int argc, char **argv)
         }
     eaw_exr_close(fn);
     eaw_exr_close(fr);
-    return md < 1e-5 ? 0 : 1;
+    return worst <= 1e-5 ? 0 : 1;
 }
