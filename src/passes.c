@@ -187,7 +187,8 @@ static float recombine(const eaw_passes *ps, const float *const light[EAW_LIGHT_
 {
     float sum = emission && emission[c] ? emission[c][i] : 0.0f;
     for (int g = 0; g < EAW_LIGHT_GROUPS; g++) {
-        if (!ps->colp[g][c]) continue;
+        /* Col 0 contributes 0 whatever the pass holds there (even a non-finite value). */
+        if (!ps->colp[g][c] || ps->colp[g][c][i] == 0) continue;
         float l = 0;
         for (int k = 2 * g; k < 2 * g + 2; k++)
             if (light[k][c]) l += light[k][c][i];
