@@ -273,13 +273,13 @@ eaw_result eaw_filter(const eaw_frame *frame, float *const out[3], const eaw_par
     eaw_result r;
     switch (isa) {
     case EAW_ISA_SCALAR:
-        r = eaw_atrous_fast_run(&job, eaw_row_scalar);
+        r = eaw_atrous_fast_run(&job, eaw_row_scalar, eaw_tlog_scalar);
         break;
     case EAW_ISA_AVX2:
-        r = eaw_atrous_fast_run(&job, eaw_row_avx2);
+        r = eaw_atrous_fast_run(&job, eaw_row_avx2, eaw_tlog_avx2);
         break;
     case EAW_ISA_AVX512:
-        r = eaw_atrous_fast_run(&job, eaw_row_avx512);
+        r = eaw_atrous_fast_run(&job, eaw_row_avx512, eaw_tlog_avx512);
         break;
     default:
         r = eaw_atrous_reference(&job);

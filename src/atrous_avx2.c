@@ -25,4 +25,5 @@ static inline __m256 load_lanes(const float *p, int lo, int hi)
 #define V_LOAD_PART(p, lo, hi) load_lanes((p), (lo), (hi))
 #define ROW_FN eaw_row_avx2
 #define EXP2_FN eaw_exp2_avx2
+#define TLOG_FN eaw_tlog_avx2
 #include "atrous_kernel.h"

@@ -19,4 +19,5 @@ typedef __m512 vf;
     _mm512_maskz_loadu_ps((__mmask16)(((1u << (hi)) - 1u) & ~((1u << (lo)) - 1u)), (p))
 #define ROW_FN eaw_row_avx512
 #define EXP2_FN eaw_exp2_avx512
+#define TLOG_FN eaw_tlog_avx512
 #include "atrous_kernel.h"

@@ -18,8 +18,8 @@
  *   before and a fixed tap order, so any thread count gives identical bits;
  * - the kernel runs with FTZ/DAZ set (weights below 2^-126 become 0; a denormal product
  *   would otherwise cost a microcode assist per operation), restored afterwards.
- * - log colour distance: w_c reads a per-level guide g = T(c_i) (log_guide below, one
- *   portable function for every ISA); in linear mode g is c and nothing extra runs.
+ * - log colour distance: w_c reads a per-level guide g = T(c_i) (log_guide below, vtlog of
+ *   atrous_kernel.h: the same bits on every ISA); in linear mode g is c and nothing extra runs.
  * ISAs: this file's kernel uses 4-lane GCC vectors without FMA (plain C, any target);
  * atrous_avx2.c and atrous_avx512.c compile the same kernel with FMA. AVX2 and AVX-512 give
  * identical bits; scalar differs from them by FMA rounding only (bound in the tests).
@@ -72,6 +72,7 @@ static inline vf v_scale(vf p, vf n)
 #define V_SCALE(p, n) v_scale((p), (n))
 #define ROW_FN eaw_row_scalar
 #define EXP2_FN eaw_exp2_scalar
+#define TLOG_FN eaw_tlog_scalar
 #include "atrous_kernel.h"
 
 static const float kb3f[5] = {1.0f / 16, 1.0f / 4, 3.0f / 8, 1.0f / 4, 1.0f / 16};
@@ -86,49 +87,18 @@ static float clampk(double k)
     return k > 3.0e38 ? 3.0e38f : (float)k;
 }
 
-/* T(c) = sign(c) log(1 + |c|) in float for the log colour distance, 4 lanes: 1 + |c| = m 2^e
- * with m in [sqrt(1/2), sqrt(2)); log m = 2 atanh(r), r = (m - 1) / (m + 1), |r| < 0.1716, by
- * its series to r^9 (truncation < 1e-9), plus the log1p correction (|c| - (u - 1)) / u for the
- * rounding of u = 1 + |c|; within about 2 float ulps of T(c) (tested). Every ISA uses this
- * one function (no FMA), so the guide bits do not depend on the kernel chosen. Finite c only
- * (non-finite colour never reaches w_c). */
-static inline vf vtlog(vf c)
+/* g = T(c) per channel (the colour distance's guide for one level), in row-sized blocks so
+ * that any thread count computes the same elements the same way. */
+static void log_guide(eaw_tlog_fn tlog, const float *const c[3], float *const g[3], size_t n,
+                      int threads)
 {
-    const vi sign = (vi)V_SET1(-0.0f);
-    vf a = (vf)((vi)c & ~sign), u = V_SET1(1.0f) + a;
-    vi b = (vi)u;
-    vi e = (b >> 23) - 127;
-    vf m = (vf)((b & 0x007fffff) | 0x3f800000);
-    vi big = m > V_SET1(1.41421356f);
-    m = (vf)(((vi)(V_SET1(0.5f) * m) & big) | ((vi)m & ~big));
-    e = e - big; /* big is -1 where true */
-    vf r = (m - V_SET1(1.0f)) / (m + V_SET1(1.0f)), r2 = r * r;
-    vf poly = V_SET1(1.0f / 9) * r2 + V_SET1(1.0f / 7);
-    poly = poly * r2 + V_SET1(1.0f / 5);
-    poly = poly * r2 + V_SET1(1.0f / 3);
-    poly = poly * r2 + V_SET1(1.0f);
-    vf ef = {(float)e[0], (float)e[1], (float)e[2], (float)e[3]};
-    vf v = ef * V_SET1(0.693147181f) + (V_SET1(2.0f) * r * poly + (a - (u - V_SET1(1.0f))) / u);
-    return (vf)((vi)v | ((vi)c & sign));
-}
-
-/* g = T(c) per channel (the colour distance's guide for one level). */
-static void log_guide(const float *const c[3], float *const g[3], size_t n, int threads)
-{
-    const size_t nv = n / 4 * 4;
+    const size_t blk = 4096, nb = (n + blk - 1) / blk;
     for (int ch = 0; ch < 3; ch++) {
         const float *src = c[ch];
         float *dst = g[ch];
 #pragma omp parallel for num_threads(threads) schedule(static)
-        for (size_t i = 0; i < nv; i += 4)
-            v_store(dst + i, vtlog(v_load(src + i)));
-        if (nv < n) {
-            float t[4] = {0, 0, 0, 0};
-            memcpy(t, src + nv, (n - nv) * sizeof(float));
-            vf v = vtlog(v_load(t));
-            memcpy(t, &v, sizeof t);
-            memcpy(dst + nv, t, (n - nv) * sizeof(float));
-        }
+        for (size_t b = 0; b < nb; b++)
+            tlog(src + b * blk, dst + b * blk, b + 1 < nb ? blk : n - b * blk);
     }
 }
 
@@ -256,7 +226,7 @@ static int scan_input(const eaw_job *job, long long *nf, unsigned char **flags)
     return guide_bad;
 }
 
-eaw_result eaw_atrous_fast_run(eaw_job *job, eaw_row_fn row)
+eaw_result eaw_atrous_fast_run(eaw_job *job, eaw_row_fn row, eaw_tlog_fn tlog)
 {
     const int w = job->width, h = job->height, T = job->threads;
     const size_t n = (size_t)w * h;
@@ -334,7 +304,7 @@ eaw_result eaw_atrous_fast_run(eaw_job *job, eaw_row_fn row)
                 L.g[c] = L.c[c];
             if (guide) {
                 float *g[3] = {guide, guide + n, guide + 2 * n};
-                log_guide(L.c, g, n, T);
+                log_guide(tlog, L.c, g, n, T);
                 for (int c = 0; c < 3; c++)
                     L.g[c] = g[c];
             }

@@ -58,12 +58,19 @@ void eaw_exp2_scalar(const float *t, float *r, size_t n);
 void eaw_exp2_avx2(const float *t, float *r, size_t n);
 void eaw_exp2_avx512(const float *t, float *r, size_t n);
 
+/* T(c) = sign(c) log(1 + |c|) over an array (vtlog of atrous_kernel.h: identical bits on every
+ * ISA), the log colour distance's guide; also the tests' entry. */
+typedef void (*eaw_tlog_fn)(const float *c, float *g, size_t n);
+void eaw_tlog_scalar(const float *c, float *g, size_t n);
+void eaw_tlog_avx2(const float *c, float *g, size_t n);
+void eaw_tlog_avx512(const float *c, float *g, size_t n);
+
 /* MXCSR with FTZ and DAZ set for the calling thread (x86); returns the old value. */
 unsigned eaw_fp_enter(void);
 void eaw_fp_leave(unsigned old);
 
 /* The fast algorithm's level loop (atrous_fast.c), with the row kernel of one ISA. */
-eaw_result eaw_atrous_fast_run(eaw_job *job, eaw_row_fn row);
+eaw_result eaw_atrous_fast_run(eaw_job *job, eaw_row_fn row, eaw_tlog_fn tlog);
 
 /* Whether this CPU can run isa (cpu.c); AUTO, REFERENCE and SCALAR always can. */
 int eaw_isa_supported(eaw_isa isa);

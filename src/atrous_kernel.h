@@ -11,6 +11,7 @@
  *   V_SCALE(p, n)      p * 2^floor(n) for n in [-127, 0] (n integral unless V_FRAC)
  *   ROW_FN             the name of the eaw_row_fn to define (see eaw_row_fn)
  *   EXP2_FN            the name of the eaw_exp2_* test entry to define
+ *   TLOG_FN            the name of the eaw_tlog_fn to define
  *   V_LOAD_PART(p, lo, hi)  optional: lanes lo <= l < hi of p, 0 elsewhere, without touching
  *                      the memory of the other lanes (masked load)
  * With FMA the fused forms round once; without, twice: the only arithmetic difference
@@ -58,6 +59,33 @@ static ALWAYS_INLINE vf vexp2(vf t)
     p = V_FMA(p, f, V_SET1(EXP2_C1));
     p = V_FMA(p, f, V_SET1(EXP2_C0));
     return V_SCALE(p, n);
+}
+
+/* T(c) = sign(c) log(1 + |c|) for the log colour distance: 1 + |c| = m 2^e with m in
+ * [sqrt(1/2), sqrt(2)); log m = 2 atanh(r), r = (m - 1) / (m + 1), |r| < 0.1716, by its series
+ * to r^9 (truncation < 1e-9), plus the log1p correction (|c| - (u - 1)) / u for the rounding of
+ * u = 1 + |c|; relative error <= 3e-7 (tests/unit/test_atrous_fast.c). Plain vector operators,
+ * no FMA (ISO C mode does not contract), so every ISA gives the same bits. Finite c only:
+ * non-finite colour never reaches w_c. */
+typedef int vti __attribute__((vector_size(sizeof(vf))));
+static ALWAYS_INLINE vf vtlog(vf c)
+{
+    const vti sign = (vti)V_SET1(-0.0f);
+    vf a = (vf)((vti)c & ~sign), u = V_SET1(1.0f) + a;
+    vti b = (vti)u;
+    vti e = (b >> 23) - 127;
+    vf m = (vf)((b & 0x007fffff) | 0x3f800000);
+    vti big = m > V_SET1(1.41421356f); /* -1 where true */
+    m = (vf)(((vti)(V_SET1(0.5f) * m) & big) | ((vti)m & ~big));
+    e = e - big;
+    vf r = (m - V_SET1(1.0f)) / (m + V_SET1(1.0f)), r2 = r * r;
+    vf poly = V_SET1(1.0f / 9) * r2 + V_SET1(1.0f / 7);
+    poly = poly * r2 + V_SET1(1.0f / 5);
+    poly = poly * r2 + V_SET1(1.0f / 3);
+    poly = poly * r2 + V_SET1(1.0f);
+    vf v = __builtin_convertvector(e, vf) * V_SET1(0.693147181f) +
+           (V_SET1(2.0f) * r * poly + (a - (u - V_SET1(1.0f))) / u);
+    return (vf)((vti)v | ((vti)c & sign));
 }
 
 /* Lanes x = qa..qa+VW-1 of row, 0 outside [0, w). */
@@ -393,4 +421,18 @@ void EXP2_FN(const float *t, float *r, size_t n)
         memcpy(r + i, o, (n - i < VW ? n - i : VW) * sizeof(float));
     }
     eaw_fp_leave(csr);
+}
+
+void TLOG_FN(const float *c, float *g, size_t n)
+{
+    size_t i = 0;
+    for (; i + VW <= n; i += VW)
+        V_STORE(g + i, vtlog(V_LOAD(c + i)));
+    if (i < n) {
+        float t[VW] = {0};
+        memcpy(t, c + i, (n - i) * sizeof(float));
+        vf v = vtlog(V_LOAD(t));
+        memcpy(t, &v, sizeof t);
+        memcpy(g + i, t, (n - i) * sizeof(float));
+    }
 }
