@@ -65,6 +65,7 @@ static void usage(FILE *out)
           "  -o, --output FILE        output EXR (written atomically; never the input)\n"
           "      --compression C      none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab\n"
           "                           (default zip)\n"
+          "      --zip-level N        deflate level 1..9 for zip/zips (default 1)\n"
           "      --half               write the denoised colour as half floats\n"
           "      --only-color         write only the colour (and alpha), not the other passes\n"
           "      --max-memory SIZE    refuse inputs needing more (e.g. 8G; default half of RAM)\n"
@@ -254,6 +255,8 @@ enum { OPT_PASSES = 1300, OPT_PASS_SIGMA };
 
 /* Auto mode (auto.c). */
 enum { OPT_SIGMA_L = 1200, OPT_AUTO_SIGMA_N, OPT_POS_SCALE, OPT_VAR_EST, OPT_NO_SKIP };
+/* EXR output (exrio.c). */
+enum { OPT_ZIP_LEVEL = 1500 };
 
 static const struct option long_opts[] = {
     {"levels", required_argument, 0, 'l'},
@@ -285,6 +288,7 @@ static const struct option long_opts[] = {
     {"list", no_argument, 0, OPT_LIST},
     {"output", required_argument, 0, 'o'},
     {"compression", required_argument, 0, OPT_COMPRESSION},
+    {"zip-level", required_argument, 0, OPT_ZIP_LEVEL},
     {"half", no_argument, 0, OPT_HALF},
     {"only-color", no_argument, 0, OPT_ONLY_COLOR},
     {"only-colour", no_argument, 0, OPT_ONLY_COLOR},
@@ -496,6 +500,9 @@ static int parse_args(int argc, char **argv, cli *out)
                 return usage_error("--compression: unknown compression '%s'%s (known: none, rle, "
                                    "zips, zip, piz, pxr24, b44, b44a, dwaa, dwab)",
                                    optarg, "");
+            break;
+        case OPT_ZIP_LEVEL:
+            if (!parse_int("--zip-level", optarg, 1, 9, &o.wopts.zip_level)) return EXIT_USAGE;
             break;
         case OPT_HALF:
             o.half = 1;

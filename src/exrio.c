@@ -338,6 +338,40 @@ fail:
     return res;
 }
 
+/* Per-thread state of the libdeflate zip path (exrio_zip.c). */
+typedef struct zip_state {
+    void *coder;
+    unsigned char *scratch;
+    size_t cap;
+} zip_state;
+
+static int grow(zip_state *z, size_t n)
+{
+    if (n <= z->cap) return 1;
+    unsigned char *b = realloc(z->scratch, n);
+    if (!b) return 0;
+    z->scratch = b;
+    z->cap = n;
+    return 1;
+}
+
+/* decompress_fn of the decode pipeline for ZIP/ZIPS parts: exr_decoding_run has read the
+ * chunk into packed_buffer and sized unpacked_buffer (or aliased it, for a chunk stored raw). */
+static exr_result_t zip_decompress(exr_decode_pipeline_t *d)
+{
+    zip_state *z = d->decoding_user_data;
+    size_t pk = (size_t)d->chunk.packed_size, n = (size_t)d->chunk.unpacked_size;
+    if (pk == 0) return EXR_ERR_SUCCESS;
+    if (pk == n) {
+        if (d->unpacked_buffer != d->packed_buffer) memcpy(d->unpacked_buffer, d->packed_buffer, n);
+        return EXR_ERR_SUCCESS;
+    }
+    if (!grow(z, n)) return EXR_ERR_OUT_OF_MEMORY;
+    return eaw_zip_undo(z->coder, d->packed_buffer, pk, d->unpacked_buffer, n, z->scratch) == EAW_OK
+               ? EXR_ERR_SUCCESS
+               : EXR_ERR_CORRUPT_CHUNK;
+}
+
 /* Decodes the chunks of one part into the planes of the channels flagged in want.
  * OpenEXRCore 3.1.5 picks specialised unpackers for parts of 3 or 4 channels when every
  * channel it fills is HALF decoded to FLOAT with one pixel stride; they assume every channel is
@@ -368,6 +402,8 @@ static eaw_result decode_part(reader *r, int pi, eaw_part *p, const unsigned cha
         nchunks = (long)(((int64_t)p->height + lpc - 1) / lpc);
     }
     int special = p->nchannels == 3 || p->nchannels == 4;
+    int zip = (p->compression == EXR_COMPRESSION_ZIP || p->compression == EXR_COMPRESSION_ZIPS) &&
+              eaw_zip_available();
     size_t chunk_px = tiled ? (size_t)tw * (size_t)th : (size_t)lpc * (size_t)p->width;
     const size_t W = (size_t)p->width;
     int failed = 0;
@@ -379,6 +415,11 @@ static eaw_result decode_part(reader *r, int pi, eaw_part *p, const unsigned cha
         exr_decode_pipeline_t dec = EXR_DECODE_PIPELINE_INITIALIZER;
         int inited = 0;
         float *scratch0 = NULL, *scratchu = NULL;
+        zip_state z = {0};
+        if (zip && !(z.coder = eaw_zip_decoder_new())) {
+#pragma omp atomic write
+            failed = 1;
+        }
         if (special) {
             scratch0 = malloc(chunk_px * 2 * sizeof(float));
             scratchu = malloc(chunk_px * sizeof(float));
@@ -445,6 +486,10 @@ static eaw_result decode_part(reader *r, int pi, eaw_part *p, const unsigned cha
                 }
                 /* Every chunk: a chunk stored uncompressed picks a different read path. */
                 rv = exr_decoding_choose_default_routines(ctx, pi, &dec);
+                if (rv == EXR_ERR_SUCCESS && zip && dec.decompress_fn) {
+                    dec.decompress_fn = zip_decompress;
+                    dec.decoding_user_data = &z;
+                }
             }
             if (rv == EXR_ERR_SUCCESS) rv = exr_decoding_run(ctx, pi, &dec);
             if (rv == EXR_ERR_SUCCESS && special && want[0]) {
@@ -479,6 +524,8 @@ static eaw_result decode_part(reader *r, int pi, eaw_part *p, const unsigned cha
         if (inited) exr_decoding_destroy(ctx, &dec);
         free(scratch0);
         free(scratchu);
+        eaw_zip_decoder_free(z.coder);
+        free(z.scratch);
     }
     if (failed && res == EAW_OK) {
         set_err(err, errlen, "out of memory decoding");
@@ -633,6 +680,7 @@ void eaw_write_options_default(eaw_write_options *o)
     o->compression = EXR_COMPRESSION_ZIP;
     o->half = 0;
     o->threads = 0;
+    o->zip_level = 0;
 }
 
 /* Attributes the writer sets itself or that describe the source's storage, not the image. */
@@ -738,8 +786,11 @@ static exr_result_t copy_attrs(exr_context_t ctx, int pi, exr_const_context_t sc
 
 /* Chunks compress in parallel, each thread with its own pipeline, and are written in order:
  * OpenEXRCore writes INCREASING_Y chunks only in sequence (DESIGN). */
-static exr_result_t encode_part(exr_context_t ctx, int pi, const eaw_part *p, int nthreads)
+static exr_result_t encode_part(exr_context_t ctx, int pi, const eaw_part *p, int nthreads,
+                                int compression, int zip_level)
 {
+    int zip = (compression == EXR_COMPRESSION_ZIP || compression == EXR_COMPRESSION_ZIPS) &&
+              eaw_zip_available();
     const exr_attr_chlist_t *cl = NULL;
     exr_result_t rv = exr_get_channels(ctx, pi, &cl);
     if (rv != EXR_ERR_SUCCESS) return rv;
@@ -763,10 +814,19 @@ static exr_result_t encode_part(exr_context_t ctx, int pi, const eaw_part *p, in
     {
         exr_encode_pipeline_t enc = EXR_ENCODE_PIPELINE_INITIALIZER;
         int inited = 0;
+        zip_state z = {0};
+        unsigned char *zout = NULL;
+        size_t zcap = 0;
+        if (zip && !(z.coder = eaw_zip_encoder_new(zip_level))) {
+#pragma omp atomic write
+            failed = 1;
+        }
 #pragma omp for ordered schedule(static, 1)
         for (long k = 0; k < nchunks; k++) {
             exr_result_t lrv = EXR_ERR_SUCCESS;
             exr_chunk_info_t ci = {0};
+            const void *wbuf = NULL;
+            uint64_t wbytes = 0;
             int stop;
 #pragma omp atomic read
             stop = failed;
@@ -798,10 +858,32 @@ static exr_result_t encode_part(exr_context_t ctx, int pi, const eaw_part *p, in
                     lrv = exr_encoding_choose_default_routines(ctx, pi, &enc);
                 }
                 if (lrv == EXR_ERR_SUCCESS) {
-                    /* Compress only; the ordered section below writes. */
+                    /* Compress only; the ordered section below writes. With libdeflate the
+                     * pipeline only packs (no compress_fn: compressed_buffer is the packed
+                     * bytes) and the chunk is deflated here. */
                     enc.yield_until_ready_fn = NULL;
                     enc.write_fn = NULL;
+                    if (zip) enc.compress_fn = NULL;
                     lrv = exr_encoding_run(ctx, pi, &enc);
+                }
+                wbuf = enc.compressed_buffer;
+                wbytes = enc.compressed_bytes;
+                if (lrv == EXR_ERR_SUCCESS && zip && enc.packed_bytes > 0) {
+                    size_t n = (size_t)enc.packed_bytes, need = eaw_zip_bound(z.coder, n), got = 0;
+                    if (need > zcap) {
+                        free(zout);
+                        zcap = 0;
+                        if ((zout = malloc(need))) zcap = need;
+                    }
+                    if (!zout || !grow(&z, n)) {
+                        lrv = EXR_ERR_OUT_OF_MEMORY;
+                    } else if (eaw_zip_apply(z.coder, enc.packed_buffer, n, zout, zcap, &got,
+                                             z.scratch) != EAW_OK) {
+                        lrv = EXR_ERR_OUT_OF_MEMORY;
+                    } else if (got < n) { /* else stored raw, as the format requires */
+                        wbuf = zout;
+                        wbytes = got;
+                    }
                 }
             }
 #pragma omp ordered
@@ -809,8 +891,7 @@ static exr_result_t encode_part(exr_context_t ctx, int pi, const eaw_part *p, in
 #pragma omp atomic read
                 stop = failed;
                 if (!stop && lrv == EXR_ERR_SUCCESS)
-                    lrv = exr_write_scanline_chunk(ctx, pi, ci.start_y, enc.compressed_buffer,
-                                                   enc.compressed_bytes);
+                    lrv = exr_write_scanline_chunk(ctx, pi, ci.start_y, wbuf, wbytes);
                 if (!stop && lrv != EXR_ERR_SUCCESS) {
                     first = lrv;
 #pragma omp atomic write
@@ -819,6 +900,9 @@ static exr_result_t encode_part(exr_context_t ctx, int pi, const eaw_part *p, in
             }
         }
         if (inited) exr_encoding_destroy(ctx, &enc);
+        eaw_zip_encoder_free(z.coder);
+        free(z.scratch);
+        free(zout);
     }
     free(map);
     return first;
@@ -836,6 +920,9 @@ eaw_result eaw_exr_write(const char *path, const eaw_part *parts, int nparts, co
     if (o.compression < 0 || o.compression >= EXR_COMPRESSION_LAST_TYPE)
         REFUSE(EAW_ERR_ARG, "unknown compression %d", o.compression);
     if (nattrs < 0 || (nattrs > 0 && !attrs)) REFUSE(EAW_ERR_ARG, "invalid extra attributes");
+    if (o.zip_level < 0 || o.zip_level > 9)
+        REFUSE(EAW_ERR_ARG, "zip level %d is outside 1..9", o.zip_level);
+    int zip_level = o.zip_level == 0 ? EAW_ZIP_LEVEL_DEFAULT : o.zip_level;
     if (o.compression == EXR_COMPRESSION_DWAA || o.compression == EXR_COMPRESSION_DWAB) {
         set_err(err, errlen, "%s compression cannot be written by OpenEXRCore 3.1; use zip or piz",
                 o.compression == EXR_COMPRESSION_DWAA ? "DWAA" : "DWAB");
@@ -917,6 +1004,7 @@ eaw_result eaw_exr_write(const char *path, const eaw_part *parts, int nparts, co
         rv = exr_initialize_required_attr(ctx, pi, &disp, &dw, par, &swc, sww,
                                           EXR_LINEORDER_INCREASING_Y,
                                           (exr_compression_t)o.compression);
+        if (rv == EXR_ERR_SUCCESS) rv = exr_set_zip_compression_level(ctx, pi, zip_level);
         for (int c = 0; rv == EXR_ERR_SUCCESS && c < p->nchannels; c++) {
             const eaw_channel *ch = &p->channels[c];
             exr_pixel_type_t t = (exr_pixel_type_t)ch->type;
@@ -951,7 +1039,7 @@ eaw_result eaw_exr_write(const char *path, const eaw_part *parts, int nparts, co
     if (rv == EXR_ERR_SUCCESS) rv = exr_write_header(ctx);
     int nthreads = o.threads > 0 ? o.threads : omp_get_max_threads();
     for (int i = 0; rv == EXR_ERR_SUCCESS && i < nparts; i++)
-        rv = encode_part(ctx, i, &parts[i], nthreads);
+        rv = encode_part(ctx, i, &parts[i], nthreads, o.compression, zip_level);
     /* exr_finish writes the chunk offset tables; its failure is a write failure too. */
     if (ctx) {
         exr_result_t frv = exr_finish(&ctx);

@@ -9,7 +9,11 @@ extern "C" {
 #endif
 
 /* Values match OpenEXR's exr_pixel_type_t. */
-typedef enum eaw_pixel_type { EAW_PIXEL_UINT = 0, EAW_PIXEL_HALF = 1, EAW_PIXEL_FLOAT = 2 } eaw_pixel_type;
+typedef enum eaw_pixel_type {
+    EAW_PIXEL_UINT = 0,
+    EAW_PIXEL_HALF = 1,
+    EAW_PIXEL_FLOAT = 2
+} eaw_pixel_type;
 
 /* One channel of one part. HALF and FLOAT channels decode to `data` (float, widened exactly);
  * UINT channels decode to `udata`. A channel that was not asked for has both NULL. */
@@ -23,14 +27,14 @@ typedef struct eaw_channel {
 } eaw_channel;
 
 typedef struct eaw_part {
-    char *name;             /* part name attribute, or NULL for single-part files */
-    int data_window[4];     /* xmin, ymin, xmax, ymax (inclusive, as in EXR) */
+    char *name;         /* part name attribute, or NULL for single-part files */
+    int data_window[4]; /* xmin, ymin, xmax, ymax (inclusive, as in EXR) */
     int display_window[4];
-    int width, height;      /* of the data window */
-    int tiled;              /* storage in the input file */
-    int compression;        /* exr_compression_t of the input */
+    int width, height; /* of the data window */
+    int tiled;         /* storage in the input file */
+    int compression;   /* exr_compression_t of the input */
     int nchannels;
-    eaw_channel *channels;  /* sorted by name, as EXR stores them */
+    eaw_channel *channels; /* sorted by name, as EXR stores them */
 } eaw_part;
 
 /* An opened EXR file. Keeps the source header open so that a write can copy its attributes. */
@@ -46,7 +50,8 @@ typedef struct eaw_exr {
  * 0 = no limit), before allocating pixel memory. Open failures are EAW_ERR_IO ("cannot open:
  * <strerror>"), not-EXR and corrupt headers EAW_ERR_FORMAT. On failure *out is NULL and err (if
  * given) holds a one-line reason, lower-case, without the file name. Nothing is printed. */
-eaw_result eaw_exr_open(const char *path, size_t max_bytes, eaw_exr **out, char *err, size_t errlen);
+eaw_result eaw_exr_open(const char *path, size_t max_bytes, eaw_exr **out, char *err,
+                        size_t errlen);
 
 /* Decode the named channels of one part (NULL names = all channels of the part); only those are
  * decoded. Channels already decoded are skipped. Chunks decode in parallel with OpenMP (thread
@@ -67,14 +72,19 @@ typedef struct eaw_write_options {
     int compression; /* exr_compression_t; default ZIP (3) */
     int half;        /* 1: write HALF/FLOAT float channels as HALF (UINT stays UINT) */
     int threads;     /* encode threads, 0 = default */
+    int zip_level;   /* ZIP/ZIPS deflate level 1..9, 0 = EAW_ZIP_LEVEL_DEFAULT */
 } eaw_write_options;
+
+/* Chosen from measurements on 1080p float render passes (eawdenoise(1), --zip-level). */
+#define EAW_ZIP_LEVEL_DEFAULT 1
 
 void eaw_write_options_default(eaw_write_options *o);
 
 /* Extra attributes a writer may add (used by eawtrace): a 4x4 row-major matrix, or a string. */
 typedef struct eaw_attr {
     const char *name;
-    int kind; /* 0 = m44f, 1 = string, 2 = float, 3 = chromaticities (m[0..7]: rx ry gx gy bx by wx wy) */
+    /* 0 = m44f, 1 = string, 2 = float, 3 = chromaticities (m[0..7]: rx ry gx gy bx by wx wy) */
+    int kind;
     float m[16];
     const char *s;
     float f;
@@ -102,6 +112,12 @@ eaw_result eaw_exr_write(const char *path, const eaw_part *parts, int nparts, co
  * 2 = float, 3 = chromaticities; out->name = name; out->s stays valid until eaw_exr_close).
  * EAW_ERR_CHANNELS if there is no such attribute, EAW_ERR_UNSUPPORTED if it has another type. */
 eaw_result eaw_exr_get_attr(const eaw_exr *f, int part, const char *name, eaw_attr *out);
+
+/* 1 if ZIP/ZIPS chunks are inflated and deflated by libdeflate (loaded at run time, see
+ * exrio_zip.c), 0 if by OpenEXRCore's zlib. The bytes read are the same either way. */
+int eaw_exr_uses_libdeflate(void);
+/* on = 0 switches to OpenEXRCore's zlib path for the rest of the process (tests, bench). */
+void eaw_exr_use_libdeflate(int on);
 
 /* 1 if name (a path or a base name) is one of eaw_exr_write's temporaries,
  * ".<basename>.eawtmp-<pid>-<n>": what a run killed mid-write leaves behind. */

@@ -5,6 +5,7 @@
 
 #include "exrio.h"
 
+#include <stddef.h>
 #include <stdint.h>
 
 /* Formats a one-line reason into err (newlines folded to spaces, so a message from a library
@@ -28,5 +29,21 @@ int eaw_exr_same_file(const char *path, int src_fd, const char *src_path);
 /* 1 if every size the EXR header(s) of the file declare fits in its fsize bytes, as OpenEXR's
  * C++ reader will read them. */
 int eaw_exr_header_fits_file(int fd, int64_t fsize);
+
+/* exrio_zip.c: ZIP/ZIPS chunk coding with libdeflate when libdeflate.so.0 can be loaded
+ * (and EAW_NO_LIBDEFLATE is not set); otherwise eaw_zip_available() is 0 and exrio leaves zip
+ * to OpenEXRCore's zlib. Coders are per thread. undo: in (insz bytes) -> out (exactly outsz
+ * bytes, else EAW_ERR_FORMAT) through scratch of outsz bytes. apply: n bytes -> out (cap bytes,
+ * at least eaw_zip_bound), *outn set, through scratch of n bytes. */
+int eaw_zip_available(void);
+void *eaw_zip_decoder_new(void);
+void eaw_zip_decoder_free(void *d);
+void *eaw_zip_encoder_new(int level); /* libdeflate's scale 1..12; < 0: default */
+void eaw_zip_encoder_free(void *e);
+size_t eaw_zip_bound(void *e, size_t n);
+eaw_result eaw_zip_undo(void *d, const void *in, size_t insz, void *out, size_t outsz,
+                        unsigned char *scratch);
+eaw_result eaw_zip_apply(void *e, const void *in, size_t n, void *out, size_t cap, size_t *outn,
+                         unsigned char *scratch);
 
 #endif
