@@ -32,6 +32,15 @@ oiiotool none.exr --ch ViewLayer.Combined.R,ViewLayer.Combined.G,ViewLayer.Combi
 expect_exit 1 "$EAWDENOISE" plain.exr -o o4.exr --passes && expect_msg "no light passes" &&
     ok "single-layer file: exit 1"
 
+# In a sequence, such a frame fails (exit 1) and the others are done, with the same result as alone.
+cp "$D/blender34_4spp.exr" f_0001.exr && cp none.exr f_0002.exr || fail "copy"
+expect_exit 1 "$EAWDENOISE" 'f_####.exr' -o 'o_####.exr' --passes --json &&
+    expect_msg "f_0002.exr: --passes: no light passes" && ok "sequence: the frame without passes fails"
+[ -e o_0002.exr ] && fail "sequence: output of the failed frame"
+expect_exit 0 "$EAWDENOISE" f_0001.exr -o one.exr --passes &&
+    $PY "$LIB" compare one.exr o_0001.exr 0 Combined,DiffDir,DiffInd,GlossDir,GlossInd &&
+    ok "sequence frame = single frame" || fail "sequence frame differs"
+
 # Usage errors, exit 2.
 expect_exit 2 "$EAWDENOISE" "$D/blender34_4spp.exr" -o u.exr --pass-sigma DiffInd=2 &&
     expect_msg "eawdenoise: --pass-sigma needs --passes; see 'eawdenoise --help'" &&
