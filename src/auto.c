@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <omp.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -24,16 +25,22 @@
  * - The luminance variance of the pixel mean comes from frame->variance (scaled by the
  *   demodulation), or, when that is absent or zero everywhere (a 1-spp render), from local
  *   moments of the demodulated luminance or a tile-wise MAD of its finest wavelet detail.
- * - Each level i (step 2^i) weights a tap by h(q) exp(-|l(p)-l(q)| / (σ_l sqrt(g3x3(Var)(p)) + ε)
- *   - |N(p)-N(q)|^2/σ_n^2 - |P(p)-P(q)|^2 / (k 2^i f(p))^2), f(p) the pixel's world footprint
- *   (Schied et al. 2017, eq. 3-5, with Dammertz's position term made scale-free), and carries
- *   the variance as Var' = sum (h w)^2 Var(q) / (sum h w)^2.
- * - A non-finite colour (not background) is repaired from its neighbours by the guides alone.
+ * - Each level i (step 2^i) weights a tap by h(q) exp(-|l(p)-l(q)| / sqrt(D(p) D(q))
+ *   - |N(p)-N(q)|^2/σ_n^2 - |P(p)-P(q)|^2 / (k^2 4^i f(p) f(q))), D = σ_l sqrt(g3x3(Var)) + ε,
+ *   f the pixel's world footprint (Schied et al. 2017, eq. 3-5, with Dammertz's position term
+ *   made scale-free), and carries the variance as Var' = sum (h w)^2 Var(q) / (sum h w)^2.
+ *   SVGF scales the luminance distance by p's deviation alone; the geometric mean of p's and
+ *   q's makes w(p, q) = w(q, p), so the row kernel evaluates each pair's exponential once
+ *   (12 instead of 24 per pixel, as the literal fast path does); bench figures in
+ *   eawdenoise(1), AUTO MODE.
+ * - A non-finite colour (not background) is repaired at each level from its ok neighbours,
+ *   weighted by h and the guide terms (it has no luminance), and is nobody's neighbour; one
+ *   that no level reaches keeps its input value (as in literal mode).
  * - Pixels whose variance AOV is 0 over their 3x3 neighbourhood (noise-free: emitters, flat
  *   fills) and black texels keep their value and are nobody's neighbour.
  * - Skips (reported): constant normal/position/albedo planes are not evaluated; 64-pixel row
- *   segments with nothing to filter are not computed at any level; levels_auto stops after a level
- * that changed the luminance by less than EAW_AUTO_LEVEL_TAU of the input's noise power.
+ *   segments with nothing to filter are not computed at any level; levels_auto stops after a
+ *   level that changed the luminance by less than EAW_AUTO_LEVEL_TAU of the input's noise power.
  * Deterministic for any thread count: every pixel is computed alone in a fixed order, and the
  * levels_auto sums are added row by row in order.
  */
@@ -43,6 +50,22 @@ static double now_s(void)
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* The demodulation factor of channel c at pixel i (1 for background or without albedo). */
+static inline float demod(const float *const *alb, const unsigned char *bg, int c, size_t i)
+{
+    return alb && !bg[i] ? eaw_demod_factor(alb[c][i]) : 1.0f;
+}
+
+/* isfinite() without a branch (the pixel loops vectorise). */
+static inline int finite_f(float x)
+{
+    union {
+        float f;
+        uint32_t u;
+    } v = {x};
+    return (v.u & 0x7f800000u) != 0x7f800000u;
 }
 
 /* 1 when plane set pl[0..nc) takes one value over the pixels with mask[p] nonzero. */
@@ -64,43 +87,105 @@ static int constant_planes(const float *const *pl, int nc, const unsigned char *
     return 1;
 }
 
-/* g3x3: the 3x3 binomial blur (1/4, 1/2, 1/4)^2 over valid pixels, renormalised. */
-static void blur3(const float *src, const float *valid, int w, int h, int threads, float *dst)
-{
-    static const float k[3] = {0.25f, 0.5f, 0.25f};
-#pragma omp parallel for num_threads(threads) schedule(static)
-    for (int y = 0; y < h; y++)
-        for (int x = 0; x < w; x++) {
-            float s = 0, sw = 0;
-            for (int dy = -1; dy <= 1; dy++) {
-                int qy = y + dy;
-                if (qy < 0 || qy >= h) continue;
-                for (int dx = -1; dx <= 1; dx++) {
-                    int qx = x + dx;
-                    if (qx < 0 || qx >= w) continue;
-                    size_t q = (size_t)qy * w + qx;
-                    float wt = k[dx + 1] * k[dy + 1] * valid[q];
-                    s += wt * src[q];
-                    sw += wt;
-                }
-            }
-            dst[(size_t)y * w + x] = sw > 0 ? s / sw : 0.0f;
-        }
-}
-
-static eaw_auto_level_fn pick_kernel(eaw_isa want, eaw_isa *used)
+/* The row kernel of an ISA; NULL for EAW_ISA_REFERENCE (the double-precision level loop). */
+static eaw_auto_row_fn pick_kernel(eaw_isa want, eaw_isa *used)
 {
     if (want == EAW_ISA_AUTO) want = eaw_isa_detect();
     switch (want) {
+    case EAW_ISA_REFERENCE:
+        *used = EAW_ISA_REFERENCE;
+        return NULL;
     case EAW_ISA_AVX512:
         *used = EAW_ISA_AVX512;
-        return eaw_auto_level_avx512;
+        return eaw_auto_row_avx512;
     case EAW_ISA_AVX2:
         *used = EAW_ISA_AVX2;
-        return eaw_auto_level_avx2;
+        return eaw_auto_row_avx2;
     default:
         *used = EAW_ISA_SCALAR;
-        return eaw_auto_level_scalar;
+        return eaw_auto_row_scalar;
+    }
+}
+
+/* Runs every row of a level (rows in the order r, r+s, r+2s, ... as in atrous_fast.c, so the
+ * source rows and weight rows a row needs were mostly just used by the row before); returns the
+ * row segments skipped, or -1 when out of memory. Each output depends only on the level's input
+ * and a fixed tap order, so any thread count gives the same bits. */
+static long long run_level(const eaw_auto_level *L, eaw_auto_row_fn row, int *order, int threads)
+{
+    if (!row) {
+        eaw_auto_level_reference(L, threads);
+        return 0;
+    }
+    int k = 0;
+    for (long long r0 = 0; r0 < L->s && r0 < L->h; r0++)
+        for (long long y = r0; y < L->h; y += L->s)
+            order[k++] = (int)y;
+    long long skipped = 0;
+    int nomem = 0;
+    /* Pads: the widest vector (16 lanes) read past either end of a weight row. */
+    const long long pad = 32, stride = L->w + 2 * pad;
+#pragma omp parallel num_threads(threads) reduction(+ : skipped) reduction(| : nomem)
+    {
+        eaw_ring ring = {calloc((size_t)(3 * 12 * stride), sizeof(float)),
+                         stride,
+                         pad,
+                         12 * stride,
+                         {-1, -1, -1}};
+        nomem = ring.w == NULL;
+        unsigned csr = eaw_fp_enter();
+#pragma omp for schedule(static)
+        for (int i = 0; i < L->h; i++)
+            if (ring.w) skipped += row(L, order[i], &ring);
+        eaw_fp_leave(csr);
+        free(ring.w);
+    }
+    return nomem ? -1 : skipped;
+}
+
+/* A pixel whose colour is not finite (its guides are) takes the level's ok neighbours, weighted
+ * by h and the guide terms only (it has no luminance of its own), and stays nobody's neighbour;
+ * with no ok neighbour at this step it keeps what it had (the kernel passed it through). */
+static void repair(const eaw_auto_level *L, const size_t *idx, size_t nrep, unsigned char *done,
+                   int threads)
+{
+    static const double k[5] = {1.0 / 16, 1.0 / 4, 3.0 / 8, 1.0 / 4, 1.0 / 16};
+    const int w = L->w, h = L->h;
+    const long long s = L->s;
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (size_t r = 0; r < nrep; r++) {
+        size_t p = idx[r];
+        int x = (int)(p % (size_t)w), y = (int)(p / (size_t)w);
+        double sw = 0, sc[3] = {0, 0, 0};
+        for (int j = 0; j < 5; j++) {
+            long long qy = y + (j - 2) * s;
+            if (qy < 0 || qy >= h) continue;
+            for (int i = 0; i < 5; i++) {
+                long long qx = x + (i - 2) * s;
+                if (qx < 0 || qx >= w) continue;
+                size_t q = (size_t)(qy * w + qx);
+                if (!(L->ok[q] > 0)) continue;
+                double e = 0;
+                for (int c = 0; c < 3; c++) {
+                    if (L->n[0])
+                        e += pow((double)L->n[c][p] - L->n[c][q], 2) / ((double)L->sn * L->sn);
+                    if (L->p[0])
+                        e += pow((double)L->p[c][p] - L->p[c][q], 2) *
+                             sqrt((double)L->ipfoot[p] * L->ipfoot[q]) /
+                             ((double)L->kp * L->kp * (double)s * s);
+                }
+                double wt = k[i] * k[j] * exp(-e);
+                sw += wt;
+                for (int c = 0; c < 3; c++)
+                    sc[c] += wt * L->c[c][q];
+            }
+        }
+        if (sw > 0) {
+            for (int c = 0; c < 3; c++)
+                L->o[c][p] = (float)(sc[c] / sw);
+            L->ovar[p] = 0;
+            done[p] = 1;
+        }
     }
 }
 
@@ -117,27 +202,39 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         params->variance_estimator > 2)
         return EAW_ERR_ARG;
     eaw_isa isa_used;
-    eaw_auto_level_fn kernel = pick_kernel(params->isa, &isa_used);
+    eaw_auto_row_fn kernel = pick_kernel(params->isa, &isa_used);
+    eaw_auto_alpha_fn alphafn = isa_used == EAW_ISA_AVX512 ? eaw_auto_alpha_avx512
+                                : isa_used == EAW_ISA_AVX2 ? eaw_auto_alpha_avx2
+                                                           : eaw_auto_alpha_scalar;
     double t0 = now_s();
 
-    enum { NF = 16 };
+    /* 13 planes (14 with levels_auto): first touching fresh pages costs a page fault per 4 KiB
+     * (~2k per plane at 1080p), so the demodulation factors are recomputed rather than kept,
+     * and planes not live at the same time are shared. */
+    const size_t NF = params->levels_auto ? 14 : 13;
     const int ntile = (w + EAW_AUTO_TILE - 1) / EAW_AUTO_TILE;
     float *mem = malloc(NF * n * sizeof(float));
-    unsigned char *bytes = malloc(2 * n + (size_t)ntile * h);
-    if (!mem || !bytes) {
+    unsigned char *bytes = malloc(3 * n + (size_t)ntile * h);
+    int *order = malloc((size_t)h * sizeof *order);
+    if (!mem || !bytes || !order) {
         free(mem);
         free(bytes);
+        free(order);
         return EAW_ERR_NOMEM;
     }
     float *ia[3] = {mem, mem + n, mem + 2 * n}, *ib[3] = {mem + 3 * n, mem + 4 * n, mem + 5 * n};
-    float *fac[3] = {mem + 6 * n, mem + 7 * n, mem + 8 * n};
-    float *va = mem + 9 * n, *vb = mem + 10 * n, *lum = mem + 11 * n, *ilden = mem + 12 * n;
-    float *valid = mem + 13 * n, *centre = mem + 14 * n, *ipfoot = mem + 15 * n;
-    unsigned char *fixed = bytes, *bg = bytes + n, *active = bytes + 2 * n;
+    float *va = mem + 6 * n, *vb = mem + 7 * n, *valid = mem + 8 * n, *den = mem + 9 * n;
+    float *ipfoot = mem + 10 * n, *alpha = mem + 11 * n, *beta = mem + 12 * n;
+    /* The luminance is needed by the estimators (before level 0 writes ib) and by levels_auto;
+     * the noise-free test's blur goes to vb before level 0 writes it. */
+    float *lum = params->levels_auto ? mem + 13 * n : ib[1], *gv = vb;
+    unsigned char *fixed = bytes, *bg = bytes + n, *done = bytes + 2 * n, *active = bytes + 3 * n;
 
     /* Which terms run: an absent or (with skips) constant AOV is not evaluated. */
+    const float *bgm = frame->background;
+#pragma omp parallel for num_threads(threads) schedule(static)
     for (size_t i = 0; i < n; i++)
-        bg[i] = frame->background && frame->background[i] != 0;
+        bg[i] = bgm && bgm[i] != 0;
     int terms_skipped = 0;
     const float *const *nrm = frame->normal[0] ? frame->normal : NULL;
     const float *const *pos = frame->position[0] ? frame->position : NULL;
@@ -147,33 +244,89 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     if (pos && skip && constant_planes(pos, 3, bg, n)) pos = NULL, terms_skipped |= 2;
     if (alb && skip && constant_planes(alb, 3, bg, n)) alb = NULL, terms_skipped |= 4;
 
-    long long nbg = 0, nbadg = 0;
+    /* Per pixel: fixed (background, guide not finite, black texel), valid (= ok: filtered and
+     * a neighbour), the demodulation factor and the demodulated colour. Rows without an AOV
+     * read a row of zeros (or ones) instead, so the inner loop has no branches. */
+    long long nbg = 0, nbadg = 0, lcount = 0;
     double lsum = 0;
-    long long lcount = 0;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : nbg, lsum, lcount, nbadg)
-    for (size_t i = 0; i < n; i++) {
-        int cfin = isfinite(frame->color[0][i]) && isfinite(frame->color[1][i]) &&
-                   isfinite(frame->color[2][i]);
-        int gfin = 1;
-        for (int c = 0; c < 3; c++) {
-            if (nrm && !isfinite(nrm[c][i])) gfin = 0;
-            if (pos && !isfinite(pos[c][i])) gfin = 0;
+    int nomem = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : nbg, lsum, lcount, nbadg) reduction(| : nomem)
+    {
+        float *zrow = calloc((size_t)w, sizeof *zrow), *orow = malloc((size_t)w * sizeof *orow);
+        nomem = !zrow || !orow;
+        for (int x = 0; x < w && orow; x++)
+            orow[x] = 1.0f;
+#pragma omp for schedule(static)
+        for (int y = 0; y < h; y++) {
+            if (!zrow || !orow) continue;
+            const size_t o = (size_t)y * w;
+            /* Plain pointers, not arrays of them, or the loop does not vectorise. */
+            const float *c0r = frame->color[0] + o, *c1r = frame->color[1] + o,
+                        *c2r = frame->color[2] + o;
+            const float *n0r = nrm ? nrm[0] + o : zrow, *n1r = nrm ? nrm[1] + o : zrow,
+                        *n2r = nrm ? nrm[2] + o : zrow;
+            const float *p0r = pos ? pos[0] + o : zrow, *p1r = pos ? pos[1] + o : zrow,
+                        *p2r = pos ? pos[2] + o : zrow;
+            const float *a0r = alb ? alb[0] + o : orow, *a1r = alb ? alb[1] + o : orow,
+                        *a2r = alb ? alb[2] + o : orow;
+            const float *e0r = emi ? emi[0] + o : zrow, *e1r = emi ? emi[1] + o : zrow,
+                        *e2r = emi ? emi[2] + o : zrow;
+            const int useb = alb != NULL;
+            const unsigned char *bgr = bg + o;
+            unsigned char *fxr = fixed + o, *dn = done + o, *bad = done + o;
+            float *vr = valid + o, *lr = lum + o;
+            float *i0 = ia[0] + o, *i1 = ia[1] + o, *i2 = ia[2] + o;
+#pragma omp simd
+            for (int x = 0; x < w; x++) {
+                int gf = finite_f(n0r[x]) & finite_f(n1r[x]) & finite_f(n2r[x]) & finite_f(p0r[x]) &
+                         finite_f(p1r[x]) & finite_f(p2r[x]);
+                int cf = finite_f(c0r[x]) & finite_f(c1r[x]) & finite_f(c2r[x]);
+                int b = bgr[x];
+                const float eps = EAW_AUTO_ALBEDO_EPS;
+                int black = !(a0r[x] >= eps) & !(a1r[x] >= eps) & !(a2r[x] >= eps);
+                int fx = b | !gf | (cf & black & useb);
+                int vd = (fx == 0) & cf;
+                float a0 = b ? 1.0f : eaw_demod_factor(a0r[x]);
+                float a1 = b ? 1.0f : eaw_demod_factor(a1r[x]);
+                float a2 = b ? 1.0f : eaw_demod_factor(a2r[x]);
+                float e0 = finite_f(e0r[x]) ? e0r[x] : 0.0f;
+                float e1 = finite_f(e1r[x]) ? e1r[x] : 0.0f;
+                float e2 = finite_f(e2r[x]) ? e2r[x] : 0.0f;
+                float c0 = vd ? (c0r[x] - e0) / a0 : 0.0f;
+                float c1 = vd ? (c1r[x] - e1) / a1 : 0.0f;
+                float c2 = vd ? (c2r[x] - e2) / a2 : 0.0f;
+                float l = eaw_luma(c0, c1, c2);
+                fxr[x] = (unsigned char)fx;
+                vr[x] = vd ? 1.0f : 0.0f;
+                i0[x] = c0;
+                i1[x] = c1;
+                i2[x] = c2;
+                lr[x] = l;
+                bad[x] = (unsigned char)(gf == 0);
+            }
+            /* The sums apart: reductions in the loop above stop it vectorising. */
+            int rbg = 0, rbad = 0, rcount = 0;
+            float rsum = 0;
+            for (int x = 0; x < w; x++) {
+                rbg += bgr[x];
+                rbad += bad[x];
+                rcount += vr[x] > 0;
+                rsum += vr[x] > 0 ? fabsf(lr[x]) : 0.0f;
+            }
+            memset(dn, 0, (size_t)w);
+            nbg += rbg;
+            nbadg += rbad;
+            lsum += rsum;
+            lcount += rcount;
         }
-        fixed[i] = bg[i] || !gfin;
-        valid[i] = !fixed[i] && cfin;
-        centre[i] = cfin;
-        nbg += bg[i];
-        nbadg += !gfin;
-        for (int c = 0; c < 3; c++) {
-            fac[c][i] = alb && !bg[i] ? eaw_demod_factor(alb[c][i]) : 1.0f;
-            float e = emi && isfinite(emi[c][i]) ? emi[c][i] : 0.0f;
-            ia[c][i] = valid[i] ? (frame->color[c][i] - e) / fac[c][i] : 0.0f;
-        }
-        lum[i] = eaw_luma(ia[0][i], ia[1][i], ia[2][i]);
-        if (valid[i]) {
-            lsum += fabsf(lum[i]);
-            lcount++;
-        }
+        free(zrow);
+        free(orow);
+    }
+    if (nomem) {
+        free(mem);
+        free(bytes);
+        free(order);
+        return EAW_ERR_NOMEM;
     }
 
     /* The kernel is built with finite math (auto.part.mk): non-finite guide values, whose pixels
@@ -185,6 +338,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         if (!gcopy) {
             free(mem);
             free(bytes);
+            free(order);
             return EAW_ERR_NOMEM;
         }
         for (int c = 0; c < 3; c++) {
@@ -211,11 +365,12 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     float ffoot = 0;
     if (pos) ffoot = eaw_auto_footprint(pos, valid, w, h, threads, ipfoot);
     if (vsrc == 1) {
-#pragma omp parallel for num_threads(threads) schedule(static)
+        const float *fv = frame->variance;
+#pragma omp parallel for simd num_threads(threads) schedule(static)
         for (size_t i = 0; i < n; i++) {
-            float v = frame->variance[i];
-            float lf = eaw_luma(fac[0][i], fac[1][i], fac[2][i]);
-            va[i] = valid[i] && isfinite(v) && v > 0 ? v / (lf * lf) : 0.0f;
+            float v = fv[i];
+            float lf = eaw_luma(demod(alb, bg, 0, i), demod(alb, bg, 1, i), demod(alb, bg, 2, i));
+            va[i] = valid[i] > 0 && finite_f(v) && v > 0 ? v / (lf * lf) : 0.0f;
         }
     } else {
         int est = params->variance_estimator ? params->variance_estimator : 1;
@@ -242,29 +397,42 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         }
     }
 
-    /* Noise-free pixels: zero variance all around (only when the variance is measured). */
-    long long nfree = 0;
-    blur3(va, valid, w, h, threads, vb);
-    /* A measured noise-free pixel (an emitter, mostly) keeps its value and is nobody's
-     * neighbour: next to a noisy surface it would be accepted by that surface's wide luminance
-     * tolerance and bleed. The skip is in not computing it (tile skip below). */
-    if (vsrc == 1)
-        for (size_t i = 0; i < n; i++)
-            if (valid[i] && vb[i] == 0) valid[i] = 0, fixed[i] = 1, nfree++;
-    /* A black texel (albedo < ε in every channel) has no illumination to recover: it keeps its
-     * value and is nobody's neighbour (its colour / ε would be an outlier). */
-    if (alb)
-        for (size_t i = 0; i < n; i++)
-            if (valid[i] && !(alb[0][i] >= EAW_AUTO_ALBEDO_EPS) &&
-                !(alb[1][i] >= EAW_AUTO_ALBEDO_EPS) && !(alb[2][i] >= EAW_AUTO_ALBEDO_EPS))
-                valid[i] = 0, fixed[i] = 1;
-    for (int y = 0; y < h; y++)
+    /* Noise-free pixels: zero variance all around (only when the variance is measured). A
+     * measured noise-free pixel (an emitter, mostly) keeps its value and is nobody's neighbour:
+     * next to a noisy surface it would be accepted by that surface's wide luminance tolerance
+     * and bleed. The skip is in not computing it (tile skip below). Then the kernel's invariant:
+     * no variance where ok is 0 (so g3x3 needs only den). Pixels to repair (colour not finite,
+     * guides finite) are the ones neither ok nor fixed. */
+    long long nfree = 0, nrep = 0;
+    if (vsrc == 1 && eaw_auto_blur3(va, w, h, threads, gv) < 0) nomem = 1;
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : nfree, nrep)
+    for (int y = 0; y < h; y++) {
+        const size_t o = (size_t)y * w;
+        for (int x = 0; x < w; x++) {
+            size_t i = o + (size_t)x;
+            if (vsrc == 1 && valid[i] > 0 && gv[i] == 0) valid[i] = 0, fixed[i] = 1, nfree++;
+            if (!(valid[i] > 0)) va[i] = 0;
+            nrep += !(valid[i] > 0) && !fixed[i];
+        }
         for (int t = 0; t < ntile; t++) {
             unsigned char a = 0;
             for (int x = t * EAW_AUTO_TILE; x < (t + 1) * EAW_AUTO_TILE && x < w && !a; x++)
-                a = !fixed[(size_t)y * w + x];
+                a = !fixed[o + (size_t)x];
             active[(size_t)y * ntile + t] = a;
         }
+    }
+    size_t *repidx = malloc((nrep ? (size_t)nrep : 1) * sizeof *repidx);
+    if (!repidx || nomem || eaw_auto_blur3(valid, w, h, threads, den) < 0) {
+        free(repidx);
+        free(gcopy);
+        free(mem);
+        free(bytes);
+        free(order);
+        return EAW_ERR_NOMEM;
+    }
+    nrep = 0;
+    for (size_t i = 0; i < n; i++)
+        if (!(valid[i] > 0) && !fixed[i]) repidx[nrep++] = i;
 
     const float sl = params->sigma_luminance > 0 ? params->sigma_luminance : EAW_AUTO_SIGMA_L;
     const float sn = params->auto_sigma_normal > 0 ? params->auto_sigma_normal : EAW_AUTO_SIGMA_N;
@@ -272,47 +440,64 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     /* ε keeps the denominator positive where the variance is 0, relative to the image's level
      * so that the weight does not depend on the units of the colour. */
     const float eps = (float)(1e-6 * (lcount ? lsum / lcount : 1.0) + 1e-30);
+    const float log2e = 1.44269504f;
+    if (pos) {
+        const float bs = sqrtf(log2e) / kp;
+#pragma omp parallel for num_threads(threads) schedule(static)
+        for (size_t i = 0; i < n; i++)
+            beta[i] = bs * sqrtf(ipfoot[i]);
+    }
 
     eaw_auto_level L;
     memset(&L, 0, sizeof L);
-    L.width = w;
-    L.height = h;
-    L.threads = threads;
-    L.lum = lum;
-    L.ilden = ilden;
-    L.valid = valid;
-    L.centre = centre;
-    L.fixed = fixed;
+    L.w = w;
+    L.h = h;
+    L.ok = valid;
+    L.a = alpha;
+    L.b = beta;
+    L.kn = log2e / (sn * sn);
     L.ipfoot = ipfoot;
-    L.inv_sn2 = 1.0f / (sn * sn);
+    L.sl = sl;
+    L.eps = eps;
+    L.sn = sn;
+    L.kp = kp;
     L.tile_active = skip ? active : NULL;
     for (int c = 0; c < 3; c++) {
-        L.normal[c] = nrm ? nrm[c] : NULL;
-        L.position[c] = pos ? pos[c] : NULL;
+        L.n[c] = nrm ? nrm[c] : NULL;
+        L.p[c] = pos ? pos[c] : NULL;
     }
     float *rowsum = malloc((size_t)h * sizeof *rowsum);
     if (!rowsum) {
+        free(repidx);
         free(gcopy);
         free(mem);
         free(bytes);
+        free(order);
         return EAW_ERR_NOMEM;
     }
     long long tiles_skipped = 0;
     int run = 0;
+    eaw_result res = EAW_OK;
     for (int lv = 0; lv < params->levels; lv++) {
-        /* vb holds g3x3(va) here (computed above for level 0, below for the next ones). */
-#pragma omp parallel for num_threads(threads) schedule(static)
-        for (size_t i = 0; i < n; i++)
-            ilden[i] = centre[i] ? 1.0f / (sl * sqrtf(vb[i]) + eps) : 0.0f;
-        L.step = 1 << lv;
-        L.inv_sp2 = 1.0f / (kp * kp * (float)L.step * (float)L.step);
+        if (alphafn(va, den, valid, w, h, sl, eps, threads, alpha) < 0) {
+            res = EAW_ERR_NOMEM;
+            break;
+        }
+        L.s = 1LL << lv;
+        L.kps = 1.0f / ((float)L.s * (float)L.s);
         for (int c = 0; c < 3; c++) {
-            L.in[c] = ia[c];
-            L.out[c] = ib[c];
+            L.c[c] = ia[c];
+            L.o[c] = ib[c];
         }
         L.var = va;
-        L.out_var = vb;
-        tiles_skipped += kernel(&L);
+        L.ovar = vb;
+        long long sk = run_level(&L, kernel, order, threads);
+        if (sk < 0) {
+            res = EAW_ERR_NOMEM;
+            break;
+        }
+        tiles_skipped += sk;
+        repair(&L, repidx, (size_t)nrep, done, threads);
         run++;
         for (int c = 0; c < 3; c++) {
             float *t = ia[c];
@@ -322,40 +507,69 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         float *t = va;
         va = vb;
         vb = t;
-        /* New luminance; with levels_auto, the level's change in row sums added in order. */
-#pragma omp parallel for num_threads(threads) schedule(static)
-        for (int y = 0; y < h; y++) {
-            double d = 0;
-            for (int x = 0; x < w; x++) {
-                size_t i = (size_t)y * w + x;
-                float l = eaw_luma(ia[0][i], ia[1][i], ia[2][i]);
-                if (valid[i] && !fixed[i]) d += (double)(l - lum[i]) * (l - lum[i]);
-                lum[i] = l;
-            }
-            rowsum[y] = (float)d;
-        }
+        /* levels_auto: the level's change of the luminance, row sums added in order. */
         if (params->levels_auto && lv + 1 < params->levels) {
+#pragma omp parallel for num_threads(threads) schedule(static)
+            for (int y = 0; y < h; y++) {
+                double d = 0;
+                for (int x = 0; x < w; x++) {
+                    size_t i = (size_t)y * w + x;
+                    float l = eaw_luma(ia[0][i], ia[1][i], ia[2][i]);
+                    if (valid[i]) d += (double)(l - lum[i]) * (l - lum[i]);
+                    lum[i] = l;
+                }
+                rowsum[y] = (float)d;
+            }
             double d = 0;
             for (int y = 0; y < h; y++)
                 d += rowsum[y];
             if (d < EAW_AUTO_LEVEL_TAU * vsum0) break;
         }
-        if (lv + 1 < params->levels) blur3(va, valid, w, h, threads, vb);
     }
     free(rowsum);
+    free(repidx);
+    if (res != EAW_OK) {
+        free(gcopy);
+        free(mem);
+        free(bytes);
+        free(order);
+        return res;
+    }
 
+    /* Fixed pixels, and pixels to repair that no level reached, keep their input colour. */
 #pragma omp parallel for num_threads(threads) schedule(static)
-    for (size_t i = 0; i < n; i++)
-        for (int c = 0; c < 3; c++)
-            out[c][i] =
-                fixed[i] ? frame->color[c][i]
-                         : ia[c][i] * fac[c][i] + (emi && isfinite(emi[c][i]) ? emi[c][i] : 0.0f);
+    for (int y = 0; y < h; y++) {
+        const size_t o = (size_t)y * w;
+        for (int c = 0; c < 3; c++) {
+            const float *col = frame->color[c] + o, *ir = ia[c] + o;
+            const float *em = emi ? emi[c] + o : NULL;
+            const unsigned char *bgr = bg + o;
+            float *fr = gv + o; /* free now: the factors of this row and channel */
+            for (int x = 0; x < w; x++)
+                fr[x] = alb && !bgr[x] ? eaw_demod_factor(alb[c][o + (size_t)x]) : 1.0f;
+            const float *vr = valid + o;
+            const unsigned char *fxr = fixed + o, *dn = done + o;
+            float *dst = out[c] + o;
+            if (em) {
+#pragma omp simd
+                for (int x = 0; x < w; x++) {
+                    float e = finite_f(em[x]) ? em[x] : 0.0f;
+                    dst[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? col[x] : ir[x] * fr[x] + e;
+                }
+            } else {
+#pragma omp simd
+                for (int x = 0; x < w; x++)
+                    dst[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? col[x] : ir[x] * fr[x];
+            }
+        }
+    }
     double t1 = now_s();
 
     if (report) {
         long long nonfinite = 0;
-        for (int c = 0; c < 3; c++)
-            for (size_t i = 0; i < n; i++)
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : nonfinite)
+        for (size_t i = 0; i < n; i++)
+            for (int c = 0; c < 3; c++)
                 nonfinite += !isfinite(frame->color[c][i]);
         report->isa_used = isa_used;
         report->levels_run = run;
@@ -380,5 +594,6 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     free(gcopy);
     free(mem);
     free(bytes);
+    free(order);
     return EAW_OK;
 }

@@ -1,22 +1,50 @@
 /* auto_estimate.c: the per-pixel noise variance and position footprint that EAW_MODE_AUTO derives
  * from the frame itself. */
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "auto.h"
 
-static int cmp_float(const void *a, const void *b)
+/* The k-th smallest of v[0..n) by Wirth's selection (Hoare partitions around v[k]), O(n)
+ * expected where sorting 2 M footprints took a tenth of auto mode's time at 1080p; afterwards
+ * v[0..k) <= v[k] <= v[k+1..n). */
+static float select_k(float *v, size_t n, size_t k)
 {
-    float x = *(const float *)a, y = *(const float *)b;
-    return (x > y) - (x < y);
+    ptrdiff_t l = 0, r = (ptrdiff_t)n - 1, kk = (ptrdiff_t)k;
+    while (l < r) {
+        float x = v[kk];
+        ptrdiff_t i = l, j = r;
+        do {
+            while (v[i] < x)
+                i++;
+            while (x < v[j])
+                j--;
+            if (i <= j) {
+                float t = v[i];
+                v[i] = v[j];
+                v[j] = t;
+                i++;
+                j--;
+            }
+        } while (i <= j);
+        if (j < kk) l = i;
+        if (kk < i) r = j;
+    }
+    return v[kk];
 }
 
 float eaw_auto_median(float *v, size_t n)
 {
     if (!n) return 0;
-    qsort(v, n, sizeof *v, cmp_float);
-    return n % 2 ? v[n / 2] : 0.5f * (v[n / 2 - 1] + v[n / 2]);
+    float hi = select_k(v, n, n / 2);
+    if (n % 2) return hi;
+    /* The lower middle is the largest of v[0..n/2). */
+    float lo = v[0];
+    for (size_t i = 1; i < n / 2; i++)
+        if (v[i] > lo) lo = v[i];
+    return 0.5f * (lo + hi);
 }
 
 static float dist3(const float *const p[3], size_t a, size_t b)

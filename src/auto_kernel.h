@@ -1,187 +1,460 @@
 /* auto_kernel.h: one level of the variance-guided à-trous filter (SVGF, Schied et al. 2017, eq.
- * 1-5), written once and compiled per instruction set by auto_kernel*.c. */
+ * 1-5) as a hand-vectorised row kernel, included once by each per-ISA source file. */
 #ifndef EAW_AUTO_KERNEL_H
 #define EAW_AUTO_KERNEL_H
 
-#include <math.h>
 #include <stddef.h>
-#include <stdint.h>
-#include <string.h>
 
+#include "atrous_internal.h"
 #include "auto.h"
 
-/* Everything one level reads and writes; planes are width*height floats. */
+/*
+ * The weight of a pair (p, q) at step s (auto.c explains the choices):
+ *   w(p, q) = h(q - p) ok(p) ok(q) exp(-|l(p) - l(q)| / sqrt(D(p) D(q))
+ *                                    - |N(p) - N(q)|^2 / σ_n^2
+ *                                    - |P(p) - P(q)|^2 / (k_p^2 s^2 f(p) f(q)))
+ *   D = σ_l sqrt(g3x3(Var l)) + ε,  f = the pixel's world footprint,  l = Rec. 709 luminance.
+ * Both per-pixel scales enter as geometric means of p's and q's, so w(p, q) = w(q, p) and, as
+ * in the literal fast path (atrous_kernel.h), each pair's weight is evaluated once. In base 2:
+ *   w = 2^t,  t = log2 h - |dl| α(p) α(q) - kn |dN|^2 - kps β(p) β(q) |dP|^2
+ *   α = sqrt(log2 e / D),  β = sqrt(log2 e) / (k_p f),  kn = log2 e / σ_n^2,  kps = 1 / s^2.
+ * Outputs: c' = Σ w c(q) / Σ w, Var' = Σ w^2 Var(q) / (Σ w)^2 (SVGF eq. 5); a pixel with
+ * ok = 0 passes through (colour and variance) and is nobody's neighbour.
+ */
 typedef struct eaw_auto_level {
-    int width, height, step, threads;
-    const float *in[3];         /* demodulated colour of this level (0 where invalid) */
-    const float *lum;           /* its luminance */
-    const float *var;           /* its luminance variance */
-    const float *ilden;         /* 1 / (σ_l sqrt(g3x3(var)) + ε); 0 = luminance term off */
-    const float *valid;         /* 1 = may be a neighbour, 0 = never (background, non-finite) */
-    const float *centre;        /* centre tap weight factor: 1, or 0 for a colour to repair */
-    const unsigned char *fixed; /* 1 = passed through unchanged (never filtered) */
-    const float *normal[3];     /* NULL = term off */
-    const float *position[3];   /* NULL = term off */
-    const float *ipfoot;        /* 1/footprint^2 per pixel (position term) */
-    float inv_sn2;              /* 1/σ_n^2 */
-    float inv_sp2;              /* 1/(position_scale * step)^2 */
-    const unsigned char *tile_active; /* per row, per EAW_AUTO_TILE segment; NULL = all */
-    float *out[3];
-    float *out_var;
+    int w, h;
+    long long s;              /* step 2^i */
+    const float *c[3];        /* demodulated colour of this level (finite) */
+    const float *var;         /* its luminance variance (finite; 0 where ok is 0) */
+    const float *ok;          /* 1 = filtered and a neighbour, 0 = neither */
+    const float *a;           /* α per pixel (0 where ok is 0) */
+    const float *b;           /* β per pixel, read only with the position term */
+    const float *n[3], *p[3]; /* guide planes (finite); NULL = term off */
+    float kn, kps;
+    const unsigned char *tile_active; /* per row, per EAW_AUTO_TILE pixels; NULL = all active */
+    /* The quantities α and β are made of, for the reference loop (auto_reference.c). */
+    const float *ipfoot; /* 1 / f^2 */
+    float sl, eps, sn, kp;
+    float *o[3];
+    float *ovar;
 } eaw_auto_level;
 
-typedef long long (*eaw_auto_level_fn)(const eaw_auto_level *L);
+/* Filters row y of one level with this thread's ring of forward weights (eaw_ring of
+ * atrous_internal.h, rows of one level in any order; fastest in the interleaved order);
+ * returns how many EAW_AUTO_TILE segments of the row were passed through untouched. */
+typedef long long (*eaw_auto_row_fn)(const eaw_auto_level *L, int y, eaw_ring *ring);
+long long eaw_auto_row_scalar(const eaw_auto_level *L, int y, eaw_ring *ring);
+long long eaw_auto_row_avx2(const eaw_auto_level *L, int y, eaw_ring *ring);
+long long eaw_auto_row_avx512(const eaw_auto_level *L, int y, eaw_ring *ring);
 
-long long eaw_auto_level_scalar(const eaw_auto_level *L);
-long long eaw_auto_level_avx2(const eaw_auto_level *L);
-long long eaw_auto_level_avx512(const eaw_auto_level *L);
+/* The same level by the formulas above in double, 25 taps per pixel with exp(), no symmetry or
+ * vectors: the oracle the row kernels are tested against (EAW_ISA_REFERENCE in auto mode).
+ * g3x3 is recomputed here from var and ok, α and β from ipfoot and the sigmas. */
+void eaw_auto_level_reference(const eaw_auto_level *L, int threads);
+
+/* Per level, before the rows: a = α from g3x3(var) / den, 0 where ok is 0, with den = g3x3(ok)
+ * (the binomial 3x3 blur (1/4, 1/2, 1/4)^2, taps outside the image dropped, so var / den is the
+ * blur over ok pixels renormalised: var is 0 where ok is 0). One per ISA, like the rows;
+ * returns -1 when out of memory. */
+typedef int (*eaw_auto_alpha_fn)(const float *var, const float *den, const float *ok, int w, int h,
+                                 float sl, float eps, int threads, float *a);
+int eaw_auto_alpha_scalar(const float *var, const float *den, const float *ok, int w, int h,
+                          float sl, float eps, int threads, float *a);
+int eaw_auto_alpha_avx2(const float *var, const float *den, const float *ok, int w, int h, float sl,
+                        float eps, int threads, float *a);
+int eaw_auto_alpha_avx512(const float *var, const float *den, const float *ok, int w, int h,
+                          float sl, float eps, int threads, float *a);
+
+/* dst = g3x3(src) as above, unnormalised (auto_kernel.c); -1 when out of memory. */
+int eaw_auto_blur3(const float *src, int w, int h, int threads, float *dst);
 
 #ifdef EAW_AUTO_KERNEL_IMPL
+/*
+ * The includer defines VW, vf and the V_* operations exactly as for atrous_kernel.h (lanes,
+ * GCC vector type, loads, FMA, max, floor or frac, scale) and ROW_FN. With FMA the fused forms
+ * round once; without, twice: the only arithmetic difference between the ISAs.
+ */
+#include <string.h>
 
-/* exp(-e) for e >= 0, in float: 2^n by the exponent bits, 2^f (f in (-1,0]) by a degree-7
- * Taylor polynomial of exp(f ln 2) (relative error < 2e-6). Plain arithmetic, so the loops
- * that call it vectorise, and the result is the same wherever it is computed. */
-static inline __attribute__((always_inline)) float kexp_neg(float e)
+#include <math.h>
+#include <stdlib.h>
+
+#define ALWAYS_INLINE inline __attribute__((always_inline))
+
+/* Row y of the binomial 3x3 blur of src into dst, through the row buffer v (w + 2 floats):
+ * down the column, then along the row; the taps outside the image are weighted 0. */
+static ALWAYS_INLINE void ak_blur_row(const float *src, int w, int h, int y, float *v, float *dst)
 {
-    e = fminf(e, 87.0f);
-    float t = -e * 1.44269504f;
-    int n = (int)t; /* toward zero: f = t - n in (-1, 0] */
-    float g = (t - (float)n) * 0.693147181f;
-    float p = 1.0f / 5040;
-    p = p * g + 1.0f / 720;
-    p = p * g + 1.0f / 120;
-    p = p * g + 1.0f / 24;
-    p = p * g + 1.0f / 6;
-    p = p * g + 0.5f;
-    p = p * g + 1.0f;
-    p = p * g + 1.0f;
-    union {
-        int32_t i;
-        float f;
-    } u;
-    u.i = (n + 127) << 23;
-    return p * u.f;
-}
-
-/* B3-spline taps (Dammertz et al. 2010, sec. 3). */
-static const float kb3f[5] = {1.0f / 16, 1.0f / 4, 3.0f / 8, 1.0f / 4, 1.0f / 16};
-
-/* One row segment [x0, x1) of row y. Flags are compile-time constants after inlining. */
-static inline __attribute__((always_inline)) void seg(const eaw_auto_level *L, int y, int x0,
-                                                      int x1, int use_n, int use_p)
-{
-    enum { T = EAW_AUTO_TILE };
-    const int w = L->width, h = L->height, s = L->step;
-    float sw[T], s0[T], s1[T], s2[T], sv[T];
-    const size_t row = (size_t)y * w;
-    const float hc = kb3f[2] * kb3f[2];
-    for (int x = x0; x < x1; x++) {
-        size_t p = row + x;
-        float wc = hc * L->centre[p];
-        int i = x - x0;
-        sw[i] = wc;
-        s0[i] = wc * L->in[0][p];
-        s1[i] = wc * L->in[1][p];
-        s2[i] = wc * L->in[2][p];
-        sv[i] = wc * wc * L->var[p];
-    }
-    const float *lum = L->lum, *ild = L->ilden, *val = L->valid, *ipf = L->ipfoot;
-    const float *c0 = L->in[0], *c1 = L->in[1], *c2 = L->in[2], *var = L->var;
-    /* An absent guide is never read, but offsetting a NULL pointer is undefined behaviour
-     * (UBSan stops on it): point absent planes at the luminance instead. */
-    const float *n0 = use_n ? L->normal[0] : lum, *n1 = use_n ? L->normal[1] : lum,
-                *n2 = use_n ? L->normal[2] : lum;
-    const float *p0 = use_p ? L->position[0] : lum, *p1 = use_p ? L->position[1] : lum,
-                *p2 = use_p ? L->position[2] : lum;
-    const float isn = L->inv_sn2, isp = L->inv_sp2;
-    for (int dy = -2; dy <= 2; dy++) {
-        int qy = y + dy * s;
-        if (qy < 0 || qy >= h) continue;
-        for (int dx = -2; dx <= 2; dx++) {
-            if (!dx && !dy) continue;
-            const float hw = kb3f[dx + 2] * kb3f[dy + 2];
-            const ptrdiff_t off = (ptrdiff_t)dy * s * w + (ptrdiff_t)dx * s;
-            int xa = x0, xb = x1;
-            if (dx < 0 && xa < -dx * s) xa = -dx * s;
-            if (dx > 0 && xb > w - dx * s) xb = w - dx * s;
-            /* Row pointers at the tap's offset: unit-stride accesses the loop vectorises. */
-            const float *lq = lum + row + off, *lp = lum + row, *ildp = ild + row;
-            const float *vq = val + row + off, *ipp = ipf + row;
-            const float *c0q = c0 + row + off, *c1q = c1 + row + off, *c2q = c2 + row + off;
-            const float *varq = var + row + off;
-            const float *n0p = n0 + row, *n1p = n1 + row, *n2p = n2 + row;
-            const float *n0q = n0 + row + off, *n1q = n1 + row + off, *n2q = n2 + row + off;
-            const float *p0p = p0 + row, *p1p = p1 + row, *p2p = p2 + row;
-            const float *p0q = p0 + row + off, *p1q = p1 + row + off, *p2q = p2 + row + off;
+    const float *r0 = src + (size_t)y * w;
+    const float *rm = y > 0 ? r0 - w : r0, *rp = y + 1 < h ? r0 + w : r0;
+    const float km = y > 0 ? 0.25f : 0.0f, kp = y + 1 < h ? 0.25f : 0.0f;
+    v[0] = v[w + 1] = 0;
 #pragma omp simd
-            for (int x = xa; x < xb; x++) {
-                int i = x - x0;
-                float e = fabsf(lp[x] - lq[x]) * ildp[x];
-                if (use_n) {
-                    float a = n0p[x] - n0q[x], b = n1p[x] - n1q[x], c = n2p[x] - n2q[x];
-                    e += (a * a + b * b + c * c) * isn;
-                }
-                if (use_p) {
-                    float a = p0p[x] - p0q[x], b = p1p[x] - p1q[x], c = p2p[x] - p2q[x];
-                    e += (a * a + b * b + c * c) * isp * ipp[x];
-                }
-                float wt = hw * vq[x] * kexp_neg(e);
-                sw[i] += wt;
-                s0[i] += wt * c0q[x];
-                s1[i] += wt * c1q[x];
-                s2[i] += wt * c2q[x];
-                sv[i] += wt * wt * varq[x];
+    for (int x = 0; x < w; x++)
+        v[x + 1] = km * rm[x] + 0.5f * r0[x] + kp * rp[x];
+#pragma omp simd
+    for (int x = 0; x < w; x++)
+        dst[x] = 0.25f * v[x] + 0.5f * v[x + 1] + 0.25f * v[x + 2];
+}
+
+int ALPHA_FN(const float *var, const float *den, const float *ok, int w, int h, float sl, float eps,
+             int threads, float *a)
+{
+    const float log2e = 1.44269504f;
+    int nomem = 0;
+#pragma omp parallel num_threads(threads) reduction(| : nomem)
+    {
+        float *v = malloc((size_t)(2 * w + 2) * sizeof *v);
+        nomem = v == NULL;
+#pragma omp for schedule(static)
+        for (int y = 0; y < h; y++) {
+            if (!v) continue;
+            float *g = v + w + 2;
+            ak_blur_row(var, w, h, y, v, g);
+            const size_t o = (size_t)y * w;
+            const float *e = den + o, *k = ok + o;
+            float *ar = a + o;
+            /* den >= 1/4 at an ok pixel (its own tap). */
+#pragma omp simd
+            for (int x = 0; x < w; x++) {
+                float d = e[x] > 0 ? e[x] : 1.0f;
+                ar[x] = k[x] > 0 ? sqrtf(log2e / (sl * sqrtf(g[x] / d) + eps)) : 0.0f;
             }
         }
+        free(v);
     }
-    for (int x = x0; x < x1; x++) {
-        size_t p = row + x;
-        int i = x - x0;
-        if (sw[i] > 0 && !L->fixed[p]) {
-            float inv = 1.0f / sw[i];
-            L->out[0][p] = s0[i] * inv;
-            L->out[1][p] = s1[i] * inv;
-            L->out[2][p] = s2[i] * inv;
-            L->out_var[p] = sv[i] * inv * inv;
-        } else {
-            L->out[0][p] = L->in[0][p];
-            L->out[1][p] = L->in[1][p];
-            L->out[2][p] = L->in[2][p];
-            L->out_var[p] = L->var[p];
+    return nomem ? -1 : 0;
+}
+
+/* B3 spline weights h(dx, dy) = k(dx) k(dy) (Dammertz et al. 2010): centre, and log2 h. */
+#define AK_H00 0.140625f
+#define AK_L3 (-1.4150374992788438) /* log2(3/8) */
+static const float ak_log2h[5][5] = {{-8, -6, (float)(AK_L3 - 4), -6, -8},
+                                     {-6, -4, (float)(AK_L3 - 2), -4, -6},
+                                     {(float)(AK_L3 - 4), (float)(AK_L3 - 2),
+                                      (float)(AK_L3 + AK_L3), (float)(AK_L3 - 2),
+                                      (float)(AK_L3 - 4)},
+                                     {-6, -4, (float)(AK_L3 - 2), -4, -6},
+                                     {-8, -6, (float)(AK_L3 - 4), -6, -8}};
+
+/* 2^f on f in [0, 1): the degree-5 fit of atrous_kernel.h (relative error 1.8e-7 in float). */
+static ALWAYS_INLINE vf ak_exp2(vf t)
+{
+    t = V_MAX(t, V_SET1(-127.0f));
+#ifdef V_FRAC
+    vf f = V_FRAC(t), n = t;
+#else
+    vf n = V_FLOOR(t), f = t - n;
+#endif
+    vf p = V_FMA(V_SET1(0.00187757646f), f, V_SET1(0.00898934063f));
+    p = V_FMA(p, f, V_SET1(0.0558263175f));
+    p = V_FMA(p, f, V_SET1(0.240153611f));
+    p = V_FMA(p, f, V_SET1(0.693153083f));
+    p = V_FMA(p, f, V_SET1(0.99999994f));
+    return V_SCALE(p, n);
+}
+
+/* Lanes x = qa..qa+VW-1 of row, 0 outside [0, w). */
+static inline vf ak_load_part(const float *row, long long qa, long long w)
+{
+#ifdef V_LOAD_PART
+    long long lo = qa < 0 ? -qa : 0, hi = w - qa;
+    return V_LOAD_PART(row + qa, (int)(lo < VW ? lo : VW), (int)(hi < 0 ? 0 : hi < VW ? hi : VW));
+#else
+    float t[VW];
+    for (int l = 0; l < VW; l++)
+        t[l] = qa + l >= 0 && qa + l < w ? row[qa + l] : 0.0f;
+    vf v;
+    memcpy(&v, t, sizeof v);
+    return v;
+#endif
+}
+
+static ALWAYS_INLINE vf ak_dist3(const vf g[3], const vf q[3])
+{
+    vf da = g[0] - q[0], db = g[1] - q[1], dc = g[2] - q[2];
+    return V_FMA(dc, dc, V_FMA(db, db, da * da));
+}
+
+static ALWAYS_INLINE vf ak_lum(const vf c[3])
+{
+    return V_FMA(V_SET1(0.0722f), c[2], V_FMA(V_SET1(0.7152f), c[1], V_SET1(0.2126f) * c[0]));
+}
+
+/* The 12 forward offsets (dy > 0, or dy = 0 and dx > 0), as in atrous_kernel.h. */
+static const int AK_FDX[12] = {1, 2, -2, -1, 0, 1, 2, -2, -1, 0, 1, 2};
+static const int AK_FDY[12] = {0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2};
+
+typedef struct akrow {
+    const eaw_auto_level *L;
+    long long s, w, y, yo;
+    long long fro[3], bro[3]; /* offsets of rows y, y+s, y+2s and y, y-s, y-2s */
+    int fok[3], bok[3];
+    float *fw;          /* weight slot of row y */
+    const float *bw[3]; /* weight slots of rows y, y-s, y-2s */
+    long long stride;
+} akrow;
+
+typedef struct akctr {
+    vf c[3], n[3], p[3], l, a, bk, ok, var;
+    vf sw, s[3], sv;
+} akctr;
+
+#define AK_LD(plane, ro, x, part)                                                                  \
+    ((part) ? ak_load_part((plane) + (ro), (x), R->w) : V_LOAD((plane) + (ro) + (x)))
+
+static ALWAYS_INLINE void ak_centre(const akrow *R, akctr *C, long long x0, int part, int hn,
+                                    int hp)
+{
+    const eaw_auto_level *L = R->L;
+    const long long o = R->yo;
+    for (int ch = 0; ch < 3; ch++) {
+        C->c[ch] = AK_LD(L->c[ch], o, x0, part);
+        C->n[ch] = C->p[ch] = V_SET1(0.0f);
+        if (hn) C->n[ch] = AK_LD(L->n[ch], o, x0, part);
+        if (hp) C->p[ch] = AK_LD(L->p[ch], o, x0, part);
+    }
+    C->ok = AK_LD(L->ok, o, x0, part);
+    C->a = AK_LD(L->a, o, x0, part);
+    C->var = AK_LD(L->var, o, x0, part);
+    C->bk = V_SET1(0.0f);
+    if (hp) C->bk = V_SET1(L->kps) * AK_LD(L->b, o, x0, part);
+    C->l = ak_lum(C->c);
+    C->sw = V_SET1(AK_H00) * C->ok;
+    for (int ch = 0; ch < 3; ch++)
+        C->s[ch] = C->sw * C->c[ch];
+    C->sv = C->sw * C->sw * C->var;
+}
+
+static ALWAYS_INLINE void ak_acc(akctr *C, vf wt, const vf q[3], vf qv)
+{
+    C->sw = C->sw + wt;
+    C->s[0] = V_FMA(wt, q[0], C->s[0]);
+    C->s[1] = V_FMA(wt, q[1], C->s[1]);
+    C->s[2] = V_FMA(wt, q[2], C->s[2]);
+    C->sv = V_FMA(wt * wt, qv, C->sv);
+}
+
+/* Forward tap k: computes and stores W_k(p) = w(p, p + o_k); accumulates it when acc.
+ * CK: the tap or the lanes may leave the image (zero-filled loads: ok = 0 there). */
+static ALWAYS_INLINE void ak_fwd(const akrow *R, akctr *C, long long x0, int k, const int CK,
+                                 int part0, int hn, int hp, int acc)
+{
+    const eaw_auto_level *L = R->L;
+    const int dy = AK_FDY[k];
+    if (!R->fok[dy]) return;
+    const long long qa = x0 + AK_FDX[k] * R->s, ro = R->fro[dy];
+    int part = 0;
+    if (CK) {
+        if (qa + VW <= 0 || qa >= R->w) {
+            /* Every q outside: the weights are 0 (read back by centres outside only). */
+            V_STORE(R->fw + k * R->stride + x0, V_SET1(0.0f));
+            return;
         }
+        part = part0 || qa < 0 || qa + VW > R->w;
+    }
+    vf qc[3], qn[3], qp[3];
+    for (int ch = 0; ch < 3; ch++)
+        qc[ch] = AK_LD(L->c[ch], ro, qa, part);
+    const vf dl = C->l - ak_lum(qc);
+    const vf adl = V_MAX(dl, V_SET1(0.0f) - dl);
+    vf t = V_SET1(ak_log2h[dy + 2][AK_FDX[k] + 2]);
+    t = V_FNMA(C->a * AK_LD(L->a, ro, qa, part), adl, t);
+    if (hn) {
+        for (int ch = 0; ch < 3; ch++)
+            qn[ch] = AK_LD(L->n[ch], ro, qa, part);
+        t = V_FNMA(V_SET1(L->kn), ak_dist3(C->n, qn), t);
+    }
+    if (hp) {
+        for (int ch = 0; ch < 3; ch++)
+            qp[ch] = AK_LD(L->p[ch], ro, qa, part);
+        t = V_FNMA(C->bk * AK_LD(L->b, ro, qa, part), ak_dist3(C->p, qp), t);
+    }
+    const vf wt = ak_exp2(t) * (C->ok * AK_LD(L->ok, ro, qa, part));
+    V_STORE(R->fw + k * R->stride + x0, wt);
+    if (acc) ak_acc(C, wt, qc, AK_LD(L->var, ro, qa, part));
+}
+
+/* Backward tap k: w(p, p - o_k) = W_k(p - o_k), read from the ring. */
+static ALWAYS_INLINE void ak_bwd(const akrow *R, akctr *C, long long x0, int k, const int CK)
+{
+    const eaw_auto_level *L = R->L;
+    const int dy = AK_FDY[k];
+    if (!R->bok[dy]) return;
+    const long long qa = x0 - AK_FDX[k] * R->s, ro = R->bro[dy];
+    int part = 0;
+    if (CK) {
+        if (qa + VW <= 0 || qa >= R->w) return;
+        part = qa < 0 || qa + VW > R->w;
+    }
+    /* The ring's zero pads make W_k = 0 for qa outside the row. */
+    vf wt = V_LOAD(R->bw[dy] + k * R->stride + qa), qc[3];
+    for (int ch = 0; ch < 3; ch++)
+        qc[ch] = AK_LD(L->c[ch], ro, qa, part);
+    ak_acc(C, wt, qc, AK_LD(L->var, ro, qa, part));
+}
+
+static ALWAYS_INLINE void ak_store(float *dst, vf v, long long nl)
+{
+    if (nl < VW) {
+        float t[VW];
+        memcpy(t, &v, sizeof t);
+        memcpy(dst, t, (size_t)nl * sizeof(float));
+    } else {
+        V_STORE(dst, v);
     }
 }
 
-/* Runs the level; returns how many row segments were passed through untouched. */
-static long long level_impl(const eaw_auto_level *L)
+/* Writes the lanes: ok = 1 gives the normalised sums (Σ w >= h00 > 0), ok = 0 gives the input
+ * back exactly (every sum is 0 there). */
+static ALWAYS_INLINE void ak_finish(const akrow *R, akctr *C, long long x0, long long nl)
+{
+    const eaw_auto_level *L = R->L;
+    const vf off = V_SET1(1.0f) - C->ok;
+    const vf inv = V_SET1(1.0f) / (C->sw + off);
+    for (int ch = 0; ch < 3; ch++)
+        ak_store(L->o[ch] + R->yo + x0, V_FMA(off, C->c[ch], C->s[ch] * inv), nl);
+    ak_store(L->ovar + R->yo + x0, V_FMA(off, C->var, C->sv * (inv * inv)), nl);
+}
+
+static ALWAYS_INLINE void ak_inside(const akrow *R, long long x0, const int HN, const int HP)
+{
+    akctr C;
+    ak_centre(R, &C, x0, 0, HN, HP);
+#pragma GCC unroll 12
+    for (int k = 0; k < 12; k++)
+        ak_fwd(R, &C, x0, k, 0, 0, HN, HP, 1);
+#pragma GCC unroll 12
+    for (int k = 0; k < 12; k++)
+        ak_bwd(R, &C, x0, k, 0);
+    ak_finish(R, &C, x0, VW);
+}
+
+/* Lanes where taps may leave the image; acc = 0: only the forward weights (ring refill). */
+__attribute__((noinline)) static void ak_border(const akrow *R, long long x0, int acc)
+{
+    const eaw_auto_level *L = R->L;
+    const int hn = L->n[0] != NULL, hp = L->p[0] != NULL;
+    const int part0 = x0 + VW > R->w;
+    akctr C;
+    ak_centre(R, &C, x0, part0, hn, hp);
+    for (int k = 0; k < 12; k++)
+        ak_fwd(R, &C, x0, k, 1, part0, hn, hp, acc);
+    if (!acc) return;
+    for (int k = 0; k < 12; k++)
+        ak_bwd(R, &C, x0, k, 1);
+    ak_finish(R, &C, x0, part0 ? R->w - x0 : VW);
+}
+
+static void ak_rowinit(akrow *R, const eaw_auto_level *L, eaw_ring *G, long long y, int slot,
+                       const int slots[3])
+{
+    R->L = L;
+    R->s = L->s;
+    R->w = L->w;
+    R->y = y;
+    R->yo = y * L->w;
+    R->stride = G->stride;
+    for (int d = 0; d < 3; d++) {
+        long long fy = y + d * L->s, by = y - d * L->s;
+        R->fok[d] = fy < L->h;
+        R->bok[d] = by >= 0;
+        R->fro[d] = R->fok[d] ? fy * L->w : 0;
+        R->bro[d] = R->bok[d] ? by * L->w : 0;
+        R->bw[d] = slots[d] >= 0 ? G->w + (size_t)slots[d] * G->slot + G->pad : NULL;
+    }
+    R->fw = G->w + (size_t)slot * G->slot + G->pad;
+}
+
+static int ak_find_slot(const eaw_ring *G, long long y)
+{
+    for (int i = 0; i < 3; i++)
+        if (G->row[i] == y) return i;
+    return -1;
+}
+
+static int ak_free_slot(int a, int b)
+{
+    for (int i = 0; i < 3; i++)
+        if (i != a && i != b) return i;
+    return -1;
+}
+
+static void ak_refill(const eaw_auto_level *L, eaw_ring *G, long long y, int slot)
+{
+    const int none[3] = {-1, -1, -1};
+    akrow R;
+    ak_rowinit(&R, L, G, y, slot, none);
+    for (long long x0 = 0; x0 < L->w; x0 += VW)
+        ak_border(&R, x0, 0);
+    G->row[slot] = y;
+}
+
+/* A block of lanes in a skipped segment: nothing there is ok, so its forward weights are 0
+ * and its outputs are its inputs. */
+static void ak_skip(const akrow *R, long long x0)
+{
+    const eaw_auto_level *L = R->L;
+    for (int k = 0; k < 12; k++)
+        V_STORE(R->fw + k * R->stride + x0, V_SET1(0.0f));
+    long long nl = x0 + VW > R->w ? R->w - x0 : VW;
+    size_t bytes = (size_t)nl * sizeof(float);
+    for (int ch = 0; ch < 3; ch++)
+        memcpy(L->o[ch] + R->yo + x0, L->c[ch] + R->yo + x0, bytes);
+    memcpy(L->ovar + R->yo + x0, L->var + R->yo + x0, bytes);
+}
+
+static ALWAYS_INLINE long long ak_row_body(const akrow *R, const int HN, const int HP)
 {
     enum { T = EAW_AUTO_TILE };
-    const int w = L->width, ntile = (w + T - 1) / T;
-    const int use_n = L->normal[0] != NULL, use_p = L->position[0] != NULL;
+    const long long w = R->w, s = R->s;
+    const long long xlo = 2 * s, xhi = w - 2 * s;
+    const unsigned char *act =
+        R->L->tile_active ? R->L->tile_active + R->y * ((w + T - 1) / T) : NULL;
     long long skipped = 0;
-#pragma omp parallel for num_threads(L->threads) schedule(static) reduction(+ : skipped)
-    for (int y = 0; y < L->height; y++) {
-        for (int t = 0; t < ntile; t++) {
-            int x0 = t * T, x1 = x0 + T < w ? x0 + T : w;
-            if (L->tile_active && !L->tile_active[(size_t)y * ntile + t]) {
-                size_t p = (size_t)y * w + x0, k = (size_t)(x1 - x0);
-                for (int c = 0; c < 3; c++)
-                    memcpy(L->out[c] + p, L->in[c] + p, k * sizeof(float));
-                memcpy(L->out_var + p, L->var + p, k * sizeof(float));
-                skipped++;
-                continue;
-            }
-            if (use_n && use_p)
-                seg(L, y, x0, x1, 1, 1);
-            else if (use_n)
-                seg(L, y, x0, x1, 1, 0);
-            else if (use_p)
-                seg(L, y, x0, x1, 0, 1);
-            else
-                seg(L, y, x0, x1, 0, 0);
+    for (long long x0 = 0; x0 < w; x0 += VW) {
+        if (act && !act[x0 / T]) {
+            skipped += x0 % T == 0;
+            ak_skip(R, x0);
+        } else if (x0 >= xlo && x0 + VW <= xhi) {
+            ak_inside(R, x0, HN, HP);
+        } else {
+            ak_border(R, x0, 1);
         }
     }
     return skipped;
+}
+
+/* One instantiation per combination of guide terms, so the inner loop carries no flags. */
+long long ROW_FN(const eaw_auto_level *L, int y, eaw_ring *G)
+{
+    const long long s = L->s;
+    int s1 = y - s >= 0 ? ak_find_slot(G, y - s) : -1;
+    int s2 = y - 2 * s >= 0 ? ak_find_slot(G, y - 2 * s) : -1;
+    if (y - s >= 0 && s1 < 0) {
+        s1 = ak_free_slot(s2, -1);
+        ak_refill(L, G, y - s, s1);
+    }
+    if (y - 2 * s >= 0 && s2 < 0) {
+        s2 = ak_free_slot(s1, -1);
+        ak_refill(L, G, y - 2 * s, s2);
+    }
+    const int slot = ak_free_slot(s1, s2);
+    const int slots[3] = {slot, s1, s2};
+    akrow R;
+    ak_rowinit(&R, L, G, y, slot, slots);
+    G->row[slot] = y;
+    const int HN = L->n[0] != NULL, HP = L->p[0] != NULL;
+    switch (HN | HP << 1) {
+    case 0:
+        return ak_row_body(&R, 0, 0);
+    case 1:
+        return ak_row_body(&R, 1, 0);
+    case 2:
+        return ak_row_body(&R, 0, 1);
+    default:
+        return ak_row_body(&R, 1, 1);
+    }
 }
 
 #endif /* EAW_AUTO_KERNEL_IMPL */

@@ -20,11 +20,10 @@ typedef struct img {
     float *bg, *emi[3];
 } img;
 
+/* The file's channels are all decoded once by load(): one decode per channel would inflate every
+ * zip chunk again each time (most of the bench's run time). */
 static const float *chan(eaw_exr *f, const char *name)
 {
-    const char *names[1] = {name};
-    char err[256];
-    if (eaw_exr_load(f, 0, names, 1, err, sizeof err) != EAW_OK) return NULL;
     int i = eaw_exr_find(&f->parts[0], name);
     return i < 0 ? NULL : f->parts[0].channels[i].data;
 }
@@ -43,6 +42,10 @@ static int load(const char *path, img *m, int aovs)
     char err[256];
     memset(m, 0, sizeof *m);
     if (eaw_exr_open(path, 0, &m->f, err, sizeof err) != EAW_OK) {
+        fprintf(stderr, "bench_auto: %s: %s\n", path, err);
+        return 0;
+    }
+    if (eaw_exr_load(m->f, 0, NULL, 0, err, sizeof err) != EAW_OK) {
         fprintf(stderr, "bench_auto: %s: %s\n", path, err);
         return 0;
     }
@@ -146,6 +149,95 @@ static void apply_variant(const char *v, eaw_params *p, int *noalb)
     }
 }
 
+static double cpu_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median_of(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof *v, cmp_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+static void print_load(const char *when)
+{
+    FILE *f = fopen("/proc/loadavg", "r");
+    char buf[128] = "?";
+    if (f) {
+        if (!fgets(buf, sizeof buf, f)) buf[0] = 0;
+        fclose(f);
+    }
+    buf[strcspn(buf, "\n")] = 0;
+    printf("  load average (%s): %s\n", when, buf);
+}
+
+/* 1080p timing: literal (EAW_ISA_AUTO, the same 5 levels) and each auto variant run in turn,
+ * reps rounds, so that the machine's load hits all of them alike; medians of wall and CPU
+ * (all threads) seconds, and the median of the per-round ratios. */
+static int time_1080(const char *dir, const char *const *variants, int nvar, int reps)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/atrium_1080p_4spp.exr", dir);
+    img m;
+    if (!load(path, &m, 1)) return 1;
+    size_t n = (size_t)m.w * m.h;
+    float *o[3] = {malloc(n * 4), malloc(n * 4), malloc(n * 4)};
+    enum { MAXV = 17, MAXR = 64 };
+    if (reps < 1) reps = 1;
+    if (reps > MAXR) reps = MAXR;
+    static double wall[MAXV][MAXR], cpu[MAXV][MAXR], ratio[MAXV][MAXR];
+    int lv[MAXV] = {0};
+    eaw_isa isa[MAXV];
+    printf("1080p timing (%dx%d, 5 levels, %d interleaved rounds, medians)\n", m.w, m.h, reps);
+    print_load("start");
+    for (int r = 0; r < reps; r++)
+        for (int v = 0; v <= nvar; v++) {
+            eaw_params p;
+            eaw_params_default(&p);
+            eaw_frame fr;
+            int noalb = 0;
+            if (v == 0) {
+                p.sigma_color = 0.5f;
+                p.sigma_position = 0.25f;
+                p.sigma_normal = 0.3f;
+            } else {
+                p.mode = EAW_MODE_AUTO;
+                apply_variant(variants[v - 1], &p, &noalb);
+            }
+            frame_of(&m, &fr, !noalb);
+            eaw_report rep;
+            double c0 = cpu_s(), t0 = now_s();
+            if (eaw_filter(&fr, o, &p, &rep) != EAW_OK) return 1;
+            wall[v][r] = now_s() - t0;
+            cpu[v][r] = cpu_s() - c0;
+            ratio[v][r] = wall[v][r] / wall[0][r];
+            lv[v] = rep.levels_run;
+            isa[v] = rep.isa_used;
+        }
+    print_load("end");
+    double wl = median_of(wall[0], reps), cl = median_of(cpu[0], reps);
+    printf("  literal  %-8s wall %.3f s  cpu %.3f s\n", eaw_isa_name(isa[0]), wl, cl);
+    for (int v = 1; v <= nvar; v++) {
+        double wa = median_of(wall[v], reps), ca = median_of(cpu[v], reps);
+        printf("  auto     %-8s wall %.3f s  cpu %.3f s  wall/literal %.2fx (per-round median "
+               "%.2fx)  cpu/literal %.2fx  levels_run %d  [%s]\n",
+               eaw_isa_name(isa[v]), wa, ca, wa / wl, median_of(ratio[v], reps), ca / cl, lv[v],
+               variants[v - 1]);
+    }
+    for (int c = 0; c < 3; c++)
+        free(o[c]);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     setvbuf(stdout, NULL, _IOLBF, 0);
@@ -153,7 +245,7 @@ int main(int argc, char **argv)
     const char *scenes = "box,atrium,shadows,sky,glossy";
     const char *spps = "1,4,16";
     const char *variants[16] = {""};
-    int nvar = 1, grid = 1, time1080 = 0, given = 0;
+    int nvar = 1, grid = 1, time1080 = 0, given = 0, reps = 7;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--dir") && i + 1 < argc)
             dir = argv[++i];
@@ -168,44 +260,15 @@ int main(int argc, char **argv)
             grid = 0;
         else if (!strcmp(argv[i], "--time-1080"))
             time1080 = 1;
+        else if (!strcmp(argv[i], "--reps") && i + 1 < argc)
+            reps = atoi(argv[++i]);
         else {
             fprintf(stderr, "usage: bench_auto [--dir D] [--scenes a,b] [--spp 1,4,16] "
-                            "[--variant k=v,...]... [--no-grid] [--time-1080]\n");
+                            "[--variant k=v,...]... [--no-grid] [--time-1080 [--reps N]]\n");
             return 2;
         }
     }
-    if (time1080) {
-        char path[512];
-        snprintf(path, sizeof path, "%s/atrium_1080p_4spp.exr", dir);
-        img m;
-        if (!load(path, &m, 1)) return 1;
-        size_t n = (size_t)m.w * m.h;
-        float *o[3] = {malloc(n * 4), malloc(n * 4), malloc(n * 4)};
-        eaw_frame fr;
-        frame_of(&m, &fr, 1);
-        printf("1080p timing (%dx%d, 5 levels, best of 3)\n", m.w, m.h);
-        eaw_params p;
-        eaw_report rep;
-        double t;
-        eaw_params_default(&p);
-        p.sigma_color = 0.5f;
-        p.sigma_position = 0.25f;
-        p.sigma_normal = 0.3f;
-        if (!run(&fr, &p, o, &rep, 3, &t)) return 1;
-        printf("  literal  %-8s %.3f s\n", eaw_isa_name(rep.isa_used), t);
-        double tl = t;
-        for (int v = 0; v < nvar; v++) {
-            eaw_params_default(&p);
-            p.mode = EAW_MODE_AUTO;
-            int noalb = 0;
-            apply_variant(variants[v], &p, &noalb);
-            frame_of(&m, &fr, !noalb);
-            if (!run(&fr, &p, o, &rep, 3, &t)) return 1;
-            printf("  auto     %-8s %.3f s  (%.2fx literal) levels_run %d  [%s]\n",
-                   eaw_isa_name(rep.isa_used), t, t / tl, rep.levels_run, variants[v]);
-        }
-        return 0;
-    }
+    if (time1080) return time_1080(dir, variants, nvar, reps);
 
     printf("%-8s %4s %10s %10s %10s %8s %8s  %s\n", "scene", "spp", "input", "lit.best", "auto",
            "auto/in", "auto/lit", "SSIM in/lit/auto, literal best sigmas; auto variant");
