@@ -47,6 +47,18 @@ for m in literal auto; do
     expect_exit 0 "$EAWDIFF" --fail "relmse=$in_rel" --no-ssim --no-flip "$D/blender34_ref.exr" \
         b_$m.exr && ok "$m: relMSE below the input's ($in_rel)"
 done
+# A traced frame with a variance AOV (auto mode shares it out to the passes): the output still
+# recombines, and is well below the input against a 128-spp render (measured 0.18x).
+if [ -x "$EAWTRACE" ]; then
+    "$EAWTRACE" -q --scene box --size 64x64 --spp 4 --seed 4 -o tb.exr || fail "trace"
+    "$EAWTRACE" -q --scene box --size 64x64 --spp 128 --seed 99 -o tbref.exr || fail "trace ref"
+    expect_exit 0 "$EAWDENOISE" tb.exr -o tbp.exr --passes --mode auto || fail "traced --passes"
+    $PY "$LIB" closure tbp.exr 1e-5 && ok "traced: output closes" || fail "traced: output closure"
+    tr_rel=$("$EAWDIFF" --json --no-ssim --no-flip tbref.exr tb.exr |
+        $PY -c 'import json,sys; print(json.load(sys.stdin)["tests"][0]["relmse"])')
+    expect_exit 0 "$EAWDIFF" --fail "relmse=$($PY -c "print($tr_rel * 0.35)")" --no-ssim --no-flip \
+        tbref.exr tbp.exr && ok "traced: relMSE <= 0.35 input ($tr_rel)"
+fi
 # --only-color: Combined (and alpha) alone, recombined.
 expect_exit 0 "$EAWDENOISE" "$D/blender34_4spp.exr" -o oc.exr --passes --mode auto --only-color &&
     ok "--only-color"
