@@ -397,9 +397,9 @@ int main(int argc, char **argv)
     int nscenes = quick ? 1 : 5, nspp = quick ? 1 : 3;
     const int *spps = quick ? spp_all + 1 : spp_all;
     int lv_lo = quick ? 3 : 1, lv_hi = quick ? 5 : 8, lv_step = quick ? 2 : 1;
-    /* A coarse sigma grid (4 x 2 x 2), every level: the sigmas that matter span octaves. */
-    const double sc_grid[] = {0.25, 0.5, 1.0, 2.0}, sn_grid[] = {0.1, 0.3}, sp_grid[] = {0.25, 1.0};
-    int nsc = quick ? 2 : 4, nsn = quick ? 1 : 2, nsp = quick ? 1 : 2;
+    /* A coarse sigma grid (3 x 2 x 2, octaves apart), at every level. */
+    const double sc_grid[] = {0.25, 1.0, 4.0}, sn_grid[] = {0.1, 0.5}, sp_grid[] = {0.1, 1.0};
+    int nsc = quick ? 2 : 3, nsn = quick ? 1 : 2, nsp = quick ? 1 : 2;
     runs = quick ? 3 : 5;
 
     char path[1024];
