@@ -22,6 +22,10 @@
 #include <string.h>
 
 #define ALWAYS_INLINE inline __attribute__((always_inline))
+/* Loops over the three channels must be unrolled completely, so that their vectors live in
+ * registers: GCC -O2 leaves some of them rolled (arrays of vectors on the stack), which cost
+ * about 12% of the kernel's time (measured; -fpeel-loops has the same effect). */
+#define EAW_UNROLL3 _Pragma("GCC unroll 3")
 
 /* B3 spline weights h(dx, dy) = k(dx) k(dy) (Dammertz et al. 2010): centre, and log2 h. */
 #define EAW_H00 0.140625f
@@ -153,6 +157,7 @@ static ALWAYS_INLINE void load_centre(const rowctx *R, centre *C, long long x0, 
                                       int hn, int hp, int hok)
 {
     const eaw_level *L = R->L;
+    EAW_UNROLL3
     for (int ch = 0; ch < 3; ch++) {
         const long long o = R->yo;
         C->c[ch] = part ? load_part(L->c[ch] + o, x0, R->w) : V_LOAD(L->c[ch] + o + x0);
@@ -169,10 +174,12 @@ static ALWAYS_INLINE void load_centre(const rowctx *R, centre *C, long long x0, 
     C->ok = hok ? load_part(L->ok + R->yo, x0, R->w) : V_SET1(1.0f);
     C->chk = V_SET1(0.0f);
     if (L->scan) /* x - x is NaN exactly when x is not finite */
-        for (int ch = 0; ch < 3; ch++)
-            C->chk = C->chk + (C->c[ch] - C->c[ch]) + (C->n[ch] - C->n[ch]) + (C->p[ch] - C->p[ch]);
+        EAW_UNROLL3
+    for (int ch = 0; ch < 3; ch++)
+        C->chk = C->chk + (C->c[ch] - C->c[ch]) + (C->n[ch] - C->n[ch]) + (C->p[ch] - C->p[ch]);
     const vf h00 = V_SET1(EAW_H00);
     C->sw = h00;
+    EAW_UNROLL3
     for (int ch = 0; ch < 3; ch++)
         C->s[ch] = h00 * C->c[ch];
 }
@@ -202,10 +209,12 @@ static ALWAYS_INLINE void tap_fwd(const rowctx *R, centre *C, long long x0, int 
     }
     vf qc[3], qn[3], qp[3];
     vf t = V_SET1(eaw_log2h[dy + 2][FDX[k] + 2]);
+    EAW_UNROLL3
     for (int ch = 0; ch < 3; ch++)
         qc[ch] = part ? load_part(L->c[ch] + ro, qa, R->w) : V_LOAD(L->c[ch] + ro + qa);
     if (uc && ug) {
         vf qg[3];
+        EAW_UNROLL3
         for (int ch = 0; ch < 3; ch++)
             qg[ch] = part ? load_part(L->g[ch] + ro, qa, R->w) : V_LOAD(L->g[ch] + ro + qa);
         t = V_FNMA(V_SET1(L->kc), dist3(C->g, qg), t);
@@ -213,11 +222,13 @@ static ALWAYS_INLINE void tap_fwd(const rowctx *R, centre *C, long long x0, int 
         t = V_FNMA(V_SET1(L->kc), dist3(C->c, qc), t);
     }
     if (hn) {
+        EAW_UNROLL3
         for (int ch = 0; ch < 3; ch++)
             qn[ch] = part ? load_part(L->n[ch] + ro, qa, R->w) : V_LOAD(L->n[ch] + ro + qa);
         t = V_FNMA(V_SET1(L->kn), dist3(C->n, qn), t);
     }
     if (hp) {
+        EAW_UNROLL3
         for (int ch = 0; ch < 3; ch++)
             qp[ch] = part ? load_part(L->p[ch] + ro, qa, R->w) : V_LOAD(L->p[ch] + ro + qa);
         t = V_FNMA(V_SET1(L->kp), dist3(C->p, qp), t);
@@ -243,6 +254,7 @@ static ALWAYS_INLINE void tap_bwd(const rowctx *R, centre *C, long long x0, int 
     }
     /* The ring's zero pads make W_k = 0 for qa outside the row. */
     vf wt = V_LOAD(R->bw[dy] + k * R->stride + qa), qc[3];
+    EAW_UNROLL3
     for (int ch = 0; ch < 3; ch++)
         qc[ch] = part ? load_part(L->c[ch] + ro, qa, R->w) : V_LOAD(L->c[ch] + ro + qa);
     accumulate(C, wt, qc);
@@ -252,7 +264,11 @@ static ALWAYS_INLINE void tap_bwd(const rowctx *R, centre *C, long long x0, int 
  * not finite (x - x is NaN exactly then). */
 static ALWAYS_INLINE vf finish(const rowctx *R, centre *C, long long x0, long long nl)
 {
-    vf o[3] = {C->s[0] / C->sw, C->s[1] / C->sw, C->s[2] / C->sw};
+    /* One division (a zmm vdivps is several times the cost of a multiply): 0.5 ulp more
+     * rounding than three. */
+    const vf r = V_SET1(1.0f) / C->sw;
+    vf o[3] = {C->s[0] * r, C->s[1] * r, C->s[2] * r};
+    EAW_UNROLL3
     for (int ch = 0; ch < 3; ch++) {
         float *dst = R->L->o[ch] + R->yo + x0;
         if (nl < VW) {
@@ -266,11 +282,28 @@ static ALWAYS_INLINE vf finish(const rowctx *R, centre *C, long long x0, long lo
     return (o[0] - o[0]) + (o[1] - o[1]) + (o[2] - o[2]) + C->chk;
 }
 
+/* Prefetch distance in floats (1 KiB; 2 KiB measured no better). */
+#define EAW_PREFETCH 256
+
 /* Interior lanes x0..x0+VW-1: every tap inside, nothing checked, fully unrolled. */
 static ALWAYS_INLINE vf pixels_inside(const rowctx *R, long long x0, const int UC, const int UG,
                                       const int HN, const int HP)
 {
     centre C;
+    /* The one source row per plane that this row is the first of its chain to read (y + 2s in
+     * the interleaved order), and the output row: a quarter row ahead, so that the loads of
+     * the 9 streams overlap (the kernel is memory-latency bound at 1080p otherwise). */
+    if (R->fok[2]) {
+        const eaw_level *L = R->L;
+        const long long pf = R->fro[2] + x0 + EAW_PREFETCH;
+        EAW_UNROLL3
+        for (int ch = 0; ch < 3; ch++) {
+            __builtin_prefetch(L->c[ch] + pf, 0, 3);
+            if (HN) __builtin_prefetch(L->n[ch] + pf, 0, 3);
+            if (HP) __builtin_prefetch(L->p[ch] + pf, 0, 3);
+            __builtin_prefetch(L->o[ch] + R->yo + x0 + EAW_PREFETCH, 1, 3);
+        }
+    }
     load_centre(R, &C, x0, 0, UG, HN, HP, 0);
 #pragma GCC unroll 12
     for (int k = 0; k < 12; k++)
@@ -354,9 +387,16 @@ static ALWAYS_INLINE int row_body(const rowctx *R, const int UC, const int UG, c
     long long x0 = 0;
     for (; x0 < xlo; x0 += VW)
         acc = acc + pixels_border(R, x0, 1);
-    if (INSIDE)
+    if (INSIDE) {
+        /* Private copies whose address never escapes: the weight-row stores (may_alias vector
+         * stores) then cannot alias them, so the plane pointers stay in registers instead of
+         * being reloaded at every tap. */
+        eaw_level Li = *R->L;
+        rowctx Ri = *R;
+        Ri.L = &Li;
         for (; x0 + VW <= xhi; x0 += VW)
-            acc = acc + pixels_inside(R, x0, UC, UG, HN, HP);
+            acc = acc + pixels_inside(&Ri, x0, UC, UG, HN, HP);
+    }
     for (; x0 < w; x0 += VW)
         acc = acc + pixels_border(R, x0, 1);
     float a[VW];
