@@ -19,3 +19,5 @@ bench-auto: $(BENCH_AUTO) | testdata
 AUTO_KERNEL_FLAGS = -fno-math-errno -fno-trapping-math -fno-signed-zeros -ffinite-math-only
 $(BUILD)/obj/auto_kernel.o $(BUILD)/obj/auto_kernel_avx2.o $(BUILD)/obj/auto_kernel_avx512.o: \
     CFLAGS_BASE += $(AUTO_KERNEL_FLAGS)
+# sqrtf inline (no errno to set) in the set-up loops; these files keep IEEE semantics otherwise.
+$(BUILD)/obj/auto.o $(BUILD)/obj/auto_estimate.o: CFLAGS_BASE += -fno-math-errno

@@ -231,10 +231,15 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     unsigned char *fixed = bytes, *bg = bytes + n, *done = bytes + 2 * n, *active = bytes + 3 * n;
 
     /* Which terms run: an absent or (with skips) constant AOV is not evaluated. */
-    const float *bgm = frame->background;
-#pragma omp parallel for num_threads(threads) schedule(static)
-    for (size_t i = 0; i < n; i++)
-        bg[i] = bgm && bgm[i] != 0;
+    /* Alpha 0 is handled as background: untouched, and nobody's neighbour. */
+    const float *bgm = frame->background, *alm = frame->alpha;
+    long long nalpha0 = 0;
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : nalpha0)
+    for (size_t i = 0; i < n; i++) {
+        int b = bgm && bgm[i] != 0, a0 = alm && alm[i] == 0;
+        bg[i] = b || a0;
+        nalpha0 += a0 && !b; /* reported apart from the background */
+    }
     int terms_skipped = 0;
     const float *const *nrm = frame->normal[0] ? frame->normal : NULL;
     const float *const *pos = frame->position[0] ? frame->position : NULL;
@@ -430,9 +435,11 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         free(order);
         return EAW_ERR_NOMEM;
     }
-    nrep = 0;
-    for (size_t i = 0; i < n; i++)
-        if (!(valid[i] > 0) && !fixed[i]) repidx[nrep++] = i;
+    if (nrep) {
+        nrep = 0;
+        for (size_t i = 0; i < n; i++)
+            if (!(valid[i] > 0) && !fixed[i]) repidx[nrep++] = i;
+    }
 
     const float sl = params->sigma_luminance > 0 ? params->sigma_luminance : EAW_AUTO_SIGMA_L;
     const float sn = params->auto_sigma_normal > 0 ? params->auto_sigma_normal : EAW_AUTO_SIGMA_N;
@@ -491,13 +498,15 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         }
         L.var = va;
         L.ovar = vb;
+        /* The variance feeds the next level's α only; the reference always writes it. */
+        L.want_var = lv + 1 < params->levels || !kernel;
         long long sk = run_level(&L, kernel, order, threads);
         if (sk < 0) {
             res = EAW_ERR_NOMEM;
             break;
         }
         tiles_skipped += sk;
-        repair(&L, repidx, (size_t)nrep, done, threads);
+        if (nrep) repair(&L, repidx, (size_t)nrep, done, threads);
         run++;
         for (int c = 0; c < 3; c++) {
             float *t = ia[c];
@@ -585,8 +594,9 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         report->variance_source = vsrc;
         report->sigma_luminance = sl;
         report->position_footprint = ffoot;
-        report->pixels_background = nbg;
+        report->pixels_background = nbg - nalpha0;
         report->pixels_noise_free = nfree;
+        report->pixels_alpha_zero = nalpha0;
         report->tiles_skipped = tiles_skipped;
         report->tiles_total = (long long)run * ntile * h;
         report->terms_skipped = terms_skipped;

@@ -54,7 +54,8 @@ void eaw_auto_var_mad(const float *lum, const float *valid, int width, int heigh
 
 /* 1 / footprint^2 per pixel, where the footprint is the world distance to the nearest
  * neighbour along x, the same along y, the larger of the two (so a silhouette, where one side
- * jumps, does not count). Returns the median footprint over valid pixels (0 if none). */
+ * jumps, does not count). Returns the median footprint over valid pixels (0 if none; over an
+ * evenly spaced sample of at most ~256k pixels in larger images). */
 float eaw_auto_footprint(const float *const position[3], const float *valid, int width, int height,
                          int threads, float *ipfoot);
 

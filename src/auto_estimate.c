@@ -47,7 +47,7 @@ float eaw_auto_median(float *v, size_t n)
     return 0.5f * (lo + hi);
 }
 
-static float dist3(const float *const p[3], size_t a, size_t b)
+static inline float dist3(const float *const p[3], size_t a, size_t b)
 {
     float dx = p[0][a] - p[0][b], dy = p[1][a] - p[1][b], dz = p[2][a] - p[2][b];
     return sqrtf(dx * dx + dy * dy + dz * dz);
@@ -62,23 +62,24 @@ float eaw_auto_footprint(const float *const position[3], const float *valid, int
     for (int y = 0; y < height; y++) {
         for (int x = 0; x < width; x++) {
             size_t p = (size_t)y * width + x;
-            float fx = INFINITY, fy = INFINITY;
+            float fx = INFINITY, fy = INFINITY, d;
             if (valid[p]) {
-                if (x > 0 && valid[p - 1]) fx = fminf(fx, dist3(position, p, p - 1));
-                if (x + 1 < width && valid[p + 1]) fx = fminf(fx, dist3(position, p, p + 1));
-                if (y > 0 && valid[p - width]) fy = fminf(fy, dist3(position, p, p - width));
-                if (y + 1 < height && valid[p + width])
-                    fy = fminf(fy, dist3(position, p, p + width));
+                if (x > 0 && valid[p - 1]) fx = dist3(position, p, p - 1);
+                if (x + 1 < width && valid[p + 1] && (d = dist3(position, p, p + 1)) < fx) fx = d;
+                if (y > 0 && valid[p - width]) fy = dist3(position, p, p - width);
+                if (y + 1 < height && valid[p + width] && (d = dist3(position, p, p + width)) < fy)
+                    fy = d;
             }
             float f = isinf(fx) ? fy : isinf(fy) ? fx : fmaxf(fx, fy);
             ipfoot[p] = isfinite(f) ? f : -1.0f;
         }
     }
-    size_t m = 0;
-    float *tmp = malloc((n ? n : 1) * sizeof *tmp);
+    /* The median of at most ~256k pixels, evenly spaced (all of them up to 512x512). */
+    size_t m = 0, stride = n > 262144 ? n / 262144 : 1;
+    float *tmp = malloc((n / stride + 1) * sizeof *tmp);
     float med = 0;
     if (tmp) {
-        for (size_t i = 0; i < n; i++)
+        for (size_t i = 0; i < n; i += stride)
             if (ipfoot[i] > 0) tmp[m++] = ipfoot[i];
         med = eaw_auto_median(tmp, m);
         free(tmp);
@@ -86,6 +87,7 @@ float eaw_auto_footprint(const float *const position[3], const float *valid, int
     /* A pixel whose neighbours sit on the same spot (or that has none) takes the median: a zero
      * footprint would make every other surface point infinitely far. */
     float lo = 1e-3f * med;
+#pragma omp parallel for num_threads(threads) schedule(static)
     for (size_t i = 0; i < n; i++) {
         float f = ipfoot[i];
         if (!(f > lo)) f = med;

@@ -31,6 +31,7 @@ typedef struct eaw_auto_level {
     const float *b;           /* β per pixel, read only with the position term */
     const float *n[3], *p[3]; /* guide planes (finite); NULL = term off */
     float kn, kps;
+    int want_var;                     /* 0: ovar is not written (the last level) */
     const unsigned char *tile_active; /* per row, per EAW_AUTO_TILE pixels; NULL = all active */
     /* The quantities α and β are made of, for the reference loop (auto_reference.c). */
     const float *ipfoot; /* 1 / f^2 */
@@ -226,19 +227,23 @@ static ALWAYS_INLINE void ak_centre(const akrow *R, akctr *C, long long x0, int 
     C->sv = C->sw * C->sw * C->var;
 }
 
-static ALWAYS_INLINE void ak_acc(akctr *C, vf wt, const vf q[3], vf qv)
+static ALWAYS_INLINE void ak_acc(akctr *C, vf wt, const vf q[3], const float *qvp, long long ro,
+                                 long long qa, int part, long long w, int wv)
 {
     C->sw = C->sw + wt;
     C->s[0] = V_FMA(wt, q[0], C->s[0]);
     C->s[1] = V_FMA(wt, q[1], C->s[1]);
     C->s[2] = V_FMA(wt, q[2], C->s[2]);
-    C->sv = V_FMA(wt * wt, qv, C->sv);
+    if (wv) {
+        vf qv = part ? ak_load_part(qvp + ro, qa, w) : V_LOAD(qvp + ro + qa);
+        C->sv = V_FMA(wt * wt, qv, C->sv);
+    }
 }
 
 /* Forward tap k: computes and stores W_k(p) = w(p, p + o_k); accumulates it when acc.
  * CK: the tap or the lanes may leave the image (zero-filled loads: ok = 0 there). */
 static ALWAYS_INLINE void ak_fwd(const akrow *R, akctr *C, long long x0, int k, const int CK,
-                                 int part0, int hn, int hp, int acc)
+                                 int part0, int hn, int hp, int acc, int wv)
 {
     const eaw_auto_level *L = R->L;
     const int dy = AK_FDY[k];
@@ -272,11 +277,12 @@ static ALWAYS_INLINE void ak_fwd(const akrow *R, akctr *C, long long x0, int k, 
     }
     const vf wt = ak_exp2(t) * (C->ok * AK_LD(L->ok, ro, qa, part));
     V_STORE(R->fw + k * R->stride + x0, wt);
-    if (acc) ak_acc(C, wt, qc, AK_LD(L->var, ro, qa, part));
+    if (acc) ak_acc(C, wt, qc, L->var, ro, qa, part, R->w, wv);
 }
 
 /* Backward tap k: w(p, p - o_k) = W_k(p - o_k), read from the ring. */
-static ALWAYS_INLINE void ak_bwd(const akrow *R, akctr *C, long long x0, int k, const int CK)
+static ALWAYS_INLINE void ak_bwd(const akrow *R, akctr *C, long long x0, int k, const int CK,
+                                 int wv)
 {
     const eaw_auto_level *L = R->L;
     const int dy = AK_FDY[k];
@@ -291,7 +297,7 @@ static ALWAYS_INLINE void ak_bwd(const akrow *R, akctr *C, long long x0, int k, 
     vf wt = V_LOAD(R->bw[dy] + k * R->stride + qa), qc[3];
     for (int ch = 0; ch < 3; ch++)
         qc[ch] = AK_LD(L->c[ch], ro, qa, part);
-    ak_acc(C, wt, qc, AK_LD(L->var, ro, qa, part));
+    ak_acc(C, wt, qc, L->var, ro, qa, part, R->w, wv);
 }
 
 static ALWAYS_INLINE void ak_store(float *dst, vf v, long long nl)
@@ -307,43 +313,44 @@ static ALWAYS_INLINE void ak_store(float *dst, vf v, long long nl)
 
 /* Writes the lanes: ok = 1 gives the normalised sums (Σ w >= h00 > 0), ok = 0 gives the input
  * back exactly (every sum is 0 there). */
-static ALWAYS_INLINE void ak_finish(const akrow *R, akctr *C, long long x0, long long nl)
+static ALWAYS_INLINE void ak_finish(const akrow *R, akctr *C, long long x0, long long nl, int wv)
 {
     const eaw_auto_level *L = R->L;
     const vf off = V_SET1(1.0f) - C->ok;
     const vf inv = V_SET1(1.0f) / (C->sw + off);
     for (int ch = 0; ch < 3; ch++)
         ak_store(L->o[ch] + R->yo + x0, V_FMA(off, C->c[ch], C->s[ch] * inv), nl);
-    ak_store(L->ovar + R->yo + x0, V_FMA(off, C->var, C->sv * (inv * inv)), nl);
+    if (wv) ak_store(L->ovar + R->yo + x0, V_FMA(off, C->var, C->sv * (inv * inv)), nl);
 }
 
-static ALWAYS_INLINE void ak_inside(const akrow *R, long long x0, const int HN, const int HP)
+static ALWAYS_INLINE void ak_inside(const akrow *R, long long x0, const int HN, const int HP,
+                                    const int WV)
 {
     akctr C;
     ak_centre(R, &C, x0, 0, HN, HP);
 #pragma GCC unroll 12
     for (int k = 0; k < 12; k++)
-        ak_fwd(R, &C, x0, k, 0, 0, HN, HP, 1);
+        ak_fwd(R, &C, x0, k, 0, 0, HN, HP, 1, WV);
 #pragma GCC unroll 12
     for (int k = 0; k < 12; k++)
-        ak_bwd(R, &C, x0, k, 0);
-    ak_finish(R, &C, x0, VW);
+        ak_bwd(R, &C, x0, k, 0, WV);
+    ak_finish(R, &C, x0, VW, WV);
 }
 
 /* Lanes where taps may leave the image; acc = 0: only the forward weights (ring refill). */
 __attribute__((noinline)) static void ak_border(const akrow *R, long long x0, int acc)
 {
     const eaw_auto_level *L = R->L;
-    const int hn = L->n[0] != NULL, hp = L->p[0] != NULL;
+    const int hn = L->n[0] != NULL, hp = L->p[0] != NULL, wv = L->want_var;
     const int part0 = x0 + VW > R->w;
     akctr C;
     ak_centre(R, &C, x0, part0, hn, hp);
     for (int k = 0; k < 12; k++)
-        ak_fwd(R, &C, x0, k, 1, part0, hn, hp, acc);
+        ak_fwd(R, &C, x0, k, 1, part0, hn, hp, acc, wv);
     if (!acc) return;
     for (int k = 0; k < 12; k++)
-        ak_bwd(R, &C, x0, k, 1);
-    ak_finish(R, &C, x0, part0 ? R->w - x0 : VW);
+        ak_bwd(R, &C, x0, k, 1, wv);
+    ak_finish(R, &C, x0, part0 ? R->w - x0 : VW, wv);
 }
 
 static void ak_rowinit(akrow *R, const eaw_auto_level *L, eaw_ring *G, long long y, int slot,
@@ -401,10 +408,10 @@ static void ak_skip(const akrow *R, long long x0)
     size_t bytes = (size_t)nl * sizeof(float);
     for (int ch = 0; ch < 3; ch++)
         memcpy(L->o[ch] + R->yo + x0, L->c[ch] + R->yo + x0, bytes);
-    memcpy(L->ovar + R->yo + x0, L->var + R->yo + x0, bytes);
+    if (L->want_var) memcpy(L->ovar + R->yo + x0, L->var + R->yo + x0, bytes);
 }
 
-static ALWAYS_INLINE long long ak_row_body(const akrow *R, const int HN, const int HP)
+static ALWAYS_INLINE long long ak_row_body(const akrow *R, const int HN, const int HP, const int WV)
 {
     enum { T = EAW_AUTO_TILE };
     const long long w = R->w, s = R->s;
@@ -417,7 +424,7 @@ static ALWAYS_INLINE long long ak_row_body(const akrow *R, const int HN, const i
             skipped += x0 % T == 0;
             ak_skip(R, x0);
         } else if (x0 >= xlo && x0 + VW <= xhi) {
-            ak_inside(R, x0, HN, HP);
+            ak_inside(R, x0, HN, HP, WV);
         } else {
             ak_border(R, x0, 1);
         }
@@ -444,16 +451,21 @@ long long ROW_FN(const eaw_auto_level *L, int y, eaw_ring *G)
     akrow R;
     ak_rowinit(&R, L, G, y, slot, slots);
     G->row[slot] = y;
-    const int HN = L->n[0] != NULL, HP = L->p[0] != NULL;
-    switch (HN | HP << 1) {
-    case 0:
-        return ak_row_body(&R, 0, 0);
-    case 1:
-        return ak_row_body(&R, 1, 0);
-    case 2:
-        return ak_row_body(&R, 0, 1);
+    const int HN = L->n[0] != NULL, HP = L->p[0] != NULL, WV = L->want_var != 0;
+    switch (HN | HP << 1 | WV << 2) {
+#define AK_CASE(k)                                                                                 \
+    case k:                                                                                        \
+        return ak_row_body(&R, k & 1, (k >> 1) & 1, (k >> 2) & 1);
+        AK_CASE(0)
+        AK_CASE(1)
+        AK_CASE(2)
+        AK_CASE(3)
+        AK_CASE(4)
+        AK_CASE(5)
+        AK_CASE(6)
     default:
-        return ak_row_body(&R, 1, 1);
+        return ak_row_body(&R, 1, 1, 1);
+#undef AK_CASE
     }
 }
 

@@ -112,6 +112,8 @@ typedef struct eaw_frame {
     const float *background;  /* optional mask: nonzero = no geometry */
     const float *emission[3]; /* optional, EAW_MODE_AUTO: noise-free emitted light (Blender Emit
                                  + Env) in color, passed through unfiltered */
+    const float *alpha;       /* optional, EAW_MODE_AUTO: pixels with alpha 0 are passed through
+                                 untouched and are nobody's neighbour, like background */
 } eaw_frame;
 
 /* What a run did, for -v and --json. */
@@ -128,6 +130,7 @@ typedef struct eaw_report {
     float position_footprint;    /* median world distance between neighbouring pixels */
     long long pixels_background; /* passed through: no geometry */
     long long pixels_noise_free; /* passed through: zero variance in their 3x3 neighbourhood */
+    long long pixels_alpha_zero; /* passed through: alpha 0 (frame->alpha), not background */
     long long tiles_skipped;     /* 64-pixel row segments with nothing to filter, summed over
                                     levels */
     long long tiles_total;       /* the same segments, filtered or not */

@@ -327,6 +327,47 @@ static void test_threads_and_denoising(void)
     CHECK(eout < 0.2 * ein);
 }
 
+/* Alpha 0 is skipped like background: those pixels come out untouched, and the result is
+ * bit-identical to marking the same pixels as background, with or without the other skips. */
+static void test_alpha_zero(void)
+{
+    rng = 5;
+    make_scene(&sa, 0.2, 1);
+    static float alpha[N], mask[N];
+    for (int i = 0; i < N; i++) {
+        int x = i % W, y = i / W;
+        int hole = (x - 30) * (x - 30) + (y - 50) * (y - 50) < 100 || x < 7;
+        alpha[i] = hole ? 0.0f : 1.0f;
+        mask[i] = hole ? 1.0f : 0.0f;
+    }
+    eaw_frame f;
+    frame_of(&sa, &f, 1);
+    f.variance = sa.var;
+    f.alpha = alpha;
+    eaw_params p;
+    eaw_params_default(&p);
+    p.mode = EAW_MODE_AUTO;
+    eaw_report r0, r1;
+    CHECK(eaw_filter(&f, o0, &p, &r0) == EAW_OK);
+    long long holes = 0;
+    int same = 1;
+    for (int i = 0; i < N; i++) {
+        holes += mask[i] != 0;
+        for (int c = 0; c < 3; c++)
+            if (mask[i] != 0 && out0[c][i] != sa.col[c][i]) same = 0;
+    }
+    CHECK(same);
+    CHECK(r0.pixels_alpha_zero == holes && r0.pixels_background == 0);
+    f.alpha = NULL;
+    f.background = mask;
+    p.no_skip = 1;
+    CHECK(eaw_filter(&f, o1, &p, &r1) == EAW_OK);
+    printf("alpha 0: %lld pixels; against background with no skips: max difference %.3g\n", holes,
+           maxdiff());
+    CHECK(maxdiff() == 0);
+    CHECK(r1.pixels_background == holes && r1.pixels_alpha_zero == 0);
+}
+
 int main(void)
 {
     test_demod_round_trip();
@@ -335,5 +376,6 @@ int main(void)
     test_background();
     test_skips();
     test_threads_and_denoising();
+    test_alpha_zero();
     CHECK_DONE();
 }

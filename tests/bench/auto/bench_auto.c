@@ -238,6 +238,68 @@ static int time_1080(const char *dir, const char *const *variants, int nvar, int
     return 0;
 }
 
+/* The skips, per scene and spp: auto mode with its skips, with --no-skip (tile and constant-term
+ * skips off), and --levels auto (at most the same 5 levels) against 5 fixed levels; medians of
+ * reps interleaved runs, and the relative change of relMSE. */
+static int skips_table(const char *dir, const char *scenes, const char *spps, int reps)
+{
+    enum { MAXR = 64 };
+    if (reps < 1) reps = 1;
+    if (reps > MAXR) reps = MAXR;
+    printf("%-8s %4s %9s %9s %9s %7s %9s %8s %9s %9s %8s\n", "scene", "spp", "t.skip", "t.noskip",
+           "saved", "tiles", "relMSE.d", "terms", "t.lauto", "saved", "relMSE.d");
+    char sc[512];
+    snprintf(sc, sizeof sc, "%s", scenes);
+    char *ssv = NULL;
+    for (char *s = strtok_r(sc, ",", &ssv); s; s = strtok_r(NULL, ",", &ssv)) {
+        char path[512], sp[64];
+        snprintf(path, sizeof path, "%s/%s_ref.exr", dir, s);
+        img ref;
+        if (!load(path, &ref, 0)) return 1;
+        snprintf(sp, sizeof sp, "%s", spps);
+        char *psv = NULL;
+        for (char *q = strtok_r(sp, ",", &psv); q; q = strtok_r(NULL, ",", &psv)) {
+            int spp = atoi(q);
+            snprintf(path, sizeof path, "%s/%s_%dspp.exr", dir, s, spp);
+            img m;
+            if (!load(path, &m, 1)) return 1;
+            size_t n = (size_t)m.w * m.h;
+            float *o[3] = {malloc(n * 4), malloc(n * 4), malloc(n * 4)};
+            eaw_frame fr;
+            frame_of(&m, &fr, 1);
+            double t[3][MAXR], rel[3], ss;
+            eaw_report rep[3];
+            for (int r = 0; r < reps; r++)
+                for (int v = 0; v < 3; v++) {
+                    eaw_params p;
+                    eaw_params_default(&p);
+                    p.mode = EAW_MODE_AUTO;
+                    p.no_skip = v == 1;
+                    p.levels_auto = v == 2;
+                    double t0 = now_s();
+                    if (eaw_filter(&fr, o, &p, &rep[v]) != EAW_OK) return 1;
+                    t[v][r] = now_s() - t0;
+                    if (r == 0) metrics(&ref, (const float *const *)o, &rel[v], &ss);
+                }
+            double ta = median_of(t[0], reps), tb = median_of(t[1], reps),
+                   tc = median_of(t[2], reps);
+            printf(
+                "%-8s %4d %7.2fms %7.2fms %8.1f%% %6.1f%% %+8.3f%% %8d %7.2fms %8.1f%% %+8.3f%%  "
+                "(levels run %d)\n",
+                s, spp, 1e3 * ta, 1e3 * tb, 100 * (tb - ta) / tb,
+                100.0 * rep[0].tiles_skipped / (rep[0].tiles_total ? rep[0].tiles_total : 1),
+                100 * (rel[0] - rel[1]) / rel[1], rep[0].terms_skipped, 1e3 * tc,
+                100 * (ta - tc) / ta, 100 * (rel[2] - rel[0]) / rel[0], rep[2].levels_run);
+            for (int c = 0; c < 3; c++)
+                free(o[c]);
+            free(m.bg);
+            eaw_exr_close(m.f);
+        }
+        eaw_exr_close(ref.f);
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     setvbuf(stdout, NULL, _IOLBF, 0);
@@ -245,7 +307,7 @@ int main(int argc, char **argv)
     const char *scenes = "box,atrium,shadows,sky,glossy";
     const char *spps = "1,4,16";
     const char *variants[16] = {""};
-    int nvar = 1, grid = 1, time1080 = 0, given = 0, reps = 7;
+    int nvar = 1, grid = 1, time1080 = 0, given = 0, reps = 7, skips = 0;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--dir") && i + 1 < argc)
             dir = argv[++i];
@@ -260,15 +322,19 @@ int main(int argc, char **argv)
             grid = 0;
         else if (!strcmp(argv[i], "--time-1080"))
             time1080 = 1;
+        else if (!strcmp(argv[i], "--skips"))
+            skips = 1;
         else if (!strcmp(argv[i], "--reps") && i + 1 < argc)
             reps = atoi(argv[++i]);
         else {
-            fprintf(stderr, "usage: bench_auto [--dir D] [--scenes a,b] [--spp 1,4,16] "
-                            "[--variant k=v,...]... [--no-grid] [--time-1080 [--reps N]]\n");
+            fprintf(stderr,
+                    "usage: bench_auto [--dir D] [--scenes a,b] [--spp 1,4,16] "
+                    "[--variant k=v,...]... [--no-grid] [--time-1080] [--skips] [--reps N]\n");
             return 2;
         }
     }
     if (time1080) return time_1080(dir, variants, nvar, reps);
+    if (skips) return skips_table(dir, scenes, spps, reps);
 
     printf("%-8s %4s %10s %10s %10s %8s %8s  %s\n", "scene", "spp", "input", "lit.best", "auto",
            "auto/in", "auto/lit", "SSIM in/lit/auto, literal best sigmas; auto variant");
