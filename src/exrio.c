@@ -561,7 +561,8 @@ static eaw_result decode_part_imf(eaw_exr *f, int pi, const unsigned char *want,
         part_bytes = (uint64_t)p->width * (uint64_t)p->height * bpp;
     }
     if (!eaw_exr_header_fits_file(((reader *)f->ctx)->st.fd, ((reader *)f->ctx)->st.size)) {
-        set_err(err, errlen, "corrupt header: an attribute runs past the end of the file");
+        set_err(err, errlen, "corrupt header: an attribute runs past the end of the file, repeats, "
+                             "or does not have its type's size");
         res = EAW_ERR_FORMAT;
     } else if (tile_bytes > part_bytes && tile_bytes > (16u << 20)) {
         set_err(err, errlen,

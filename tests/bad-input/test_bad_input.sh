@@ -56,6 +56,12 @@ no_output out.exr
 rss=$(tail -n 1 rss.txt)
 [ "$rss" -lt 400000 ] && ok "bigtile_dwa.exr refused at $rss KiB max RSS" ||
     fail "bigtile_dwa.exr: max RSS $rss KiB"
+# A repeated dataWindow (4325377x2) that OpenEXRCore ignores (it read 8x8) and OpenEXR's C++
+# reader takes: it allocated 830 MB for this 767-byte DWA file (fuzz_exr); refused.
+cp "$ROOT/tests/fuzz/corpus/fuzz_exr/regress-imf-dup-attr.exr" dup_attr.exr
+bad 1 dup_attr.exr "corrupt header: an attribute runs past the end of the file" \
+    dup_attr.exr -o out.exr
+no_output out.exr
 # good.exr decodes to 48x40x9 floats = 67.5 KiB.
 bad 1 good.exr "data window 48x40 needs 6.44e-05 GiB, above --max-memory 3.05e-05 GiB" \
     good.exr -o out.exr --max-memory 32K
