@@ -819,6 +819,8 @@ static exr_result_t encode_part(exr_context_t ctx, int pi, const eaw_part *p, in
         unsigned char *zout = NULL;
         size_t zcap = 0;
         if (zip && !(z.coder = eaw_zip_encoder_new(zip_level))) {
+#pragma omp critical(eaw_exr_encode_fail)
+            first = EXR_ERR_OUT_OF_MEMORY;
 #pragma omp atomic write
             failed = 1;
         }
