@@ -12,9 +12,13 @@ extern "C" {
 
 /* Defaults of the automatic parameters (chosen by tests/bench/auto on the tracer scenes; the
  * figures are in eawdenoise(1), AUTO MODE). */
-#define EAW_AUTO_SIGMA_L 4.0f     /* σ_l, as in SVGF (Schied et al. 2017, sec. 4.3) */
-#define EAW_AUTO_SIGMA_N 0.25f    /* σ_n on |N(p)-N(q)| */
-#define EAW_AUTO_POS_SCALE 2.0f   /* σ_p in units of step x pixel footprint */
+#define EAW_AUTO_SIGMA_L 4.0f   /* σ_l, as in SVGF (Schied et al. 2017, sec. 4.3) */
+#define EAW_AUTO_SIGMA_N 0.5f   /* σ_n on |N(p)-N(q)| */
+#define EAW_AUTO_POS_SCALE 4.0f /* σ_p in units of step x pixel footprint */
+/* The guide similarity of the local-moments variance window (auto_estimate.c): the filter's
+ * defaults before the symmetric kernel, kept apart so the estimator is tuned on its own. */
+#define EAW_AUTO_MOMENTS_SIGMA_N 0.25f
+#define EAW_AUTO_MOMENTS_POS_SCALE 2.0f
 #define EAW_AUTO_ALBEDO_EPS 0.01f /* albedo floor of the demodulation */
 #define EAW_AUTO_TILE 64          /* pixels per row segment for the tile skip */
 #define EAW_AUTO_LEVEL_TAU                                                                         \

@@ -96,8 +96,8 @@ float eaw_auto_footprint(const float *const position[3], const float *valid, int
     return med;
 }
 
-/* Guide similarity used by the local-moments window: the filter's own normal and position
- * weights at step 1 with the default sigmas. */
+/* Guide similarity used by the local-moments window: normal and position weights at step 1
+ * with the estimator's own sigmas (auto.h). */
 static float guide_weight(const float *const normal[3], const float *const position[3],
                           const float *ipfoot, size_t p, size_t q)
 {
@@ -105,7 +105,7 @@ static float guide_weight(const float *const normal[3], const float *const posit
     if (normal) {
         for (int c = 0; c < 3; c++) {
             float d = normal[c][p] - normal[c][q];
-            e += d * d / (EAW_AUTO_SIGMA_N * EAW_AUTO_SIGMA_N);
+            e += d * d / (EAW_AUTO_MOMENTS_SIGMA_N * EAW_AUTO_MOMENTS_SIGMA_N);
         }
     }
     if (position) {
@@ -114,7 +114,7 @@ static float guide_weight(const float *const normal[3], const float *const posit
             float d = position[c][p] - position[c][q];
             d2 += d * d;
         }
-        e += d2 * ipfoot[p] / (EAW_AUTO_POS_SCALE * EAW_AUTO_POS_SCALE);
+        e += d2 * ipfoot[p] / (EAW_AUTO_MOMENTS_POS_SCALE * EAW_AUTO_MOMENTS_POS_SCALE);
     }
     return expf(-e);
 }

@@ -18,6 +18,20 @@ for isa in $ISAS; do
         fail "--isa $isa: nonfinite_in is not 4: $(cat nf_$isa.json)"
     queue "nonfinite-$isa-output-finite" finite nf_$isa.exr
 done
+# The same through --mode auto (no AOVs: variance from local moments): counted, repaired from
+# the finite neighbours, finite everywhere, on every ISA including the reference loop.
+for isa in $ISAS; do
+    "$EAWDENOISE" nonfinite.exr -o nfa_$isa.exr --mode auto --isa $isa --json >nfa_$isa.json \
+        2>nfa_$isa.err
+    rc=$?
+    if [ $rc -ne 0 ] && grep -qi "cpu" nfa_$isa.err; then continue; fi
+    [ $rc -eq 0 ] || { fail "--mode auto --isa $isa: exit $rc: $(cat nfa_$isa.err)"; continue; }
+    grep -q '"nonfinite_in": 4,' nfa_$isa.json && ok "--mode auto --isa $isa: nonfinite_in 4" ||
+        fail "--mode auto --isa $isa: nonfinite_in is not 4: $(cat nfa_$isa.json)"
+    queue "nonfinite-auto-$isa-output-finite" finite nfa_$isa.exr
+done
+expect_exit 0 "$EAWDENOISE" one.exr -o one_a.exr -l 30 --mode auto
+queue 1x1-30-levels-auto-unchanged same one.exr one_a.exr
 expect_exit 0 "$EAWDENOISE" nonfinite.exr -o nf_v.exr -v &&
     expect_msg "non-finite colour samples in the input: 4" && ok "-v reports the count"
 # A clean input reports 0 in --json and says nothing about it with -v.

@@ -117,7 +117,9 @@ static void test_demod_round_trip(void)
             if (!(d <= worst)) worst = d;
         }
     printf("demodulation round trip: max relative error %.3g\n", worst);
-    CHECK(worst <= 1e-6);
+    /* Float rounding only: each level's normalised sum of equal values is within a few ulps
+     * (1.2e-7 each) of the value, over 5 levels and the multiply back. */
+    CHECK(worst <= 2e-6);
     /* Noisy with black texels: no blow-up (every output finite and within the input's range). */
     make_scene(&sa, 0.3, 1);
     for (int i = 0; i < N; i += 13)
