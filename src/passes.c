@@ -3,13 +3,11 @@
 
 #include <errno.h>
 #include <math.h>
-#include <omp.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 #include <time.h>
 
-#include "auto.h"
 #include "json.h"
 
 /*
@@ -233,75 +231,6 @@ eaw_result eaw_passes_check(const eaw_passes *ps, const float *const color[3],
     return EAW_OK;
 }
 
-static float luma(float r, float g, float b)
-{
-    return 0.2126f * r + 0.7152f * g + 0.0722f * b; /* Rec. 709, as auto mode's ℓ */
-}
-
-/* Mean of src over the (2r+1)^2 window around each pixel, inside the image. */
-static void box(const float *src, int w, int h, int r, float *dst)
-{
-    for (int y = 0; y < h; y++)
-        for (int x = 0; x < w; x++) {
-            double s = 0;
-            int m = 0;
-            for (int qy = y - r; qy <= y + r; qy++)
-                for (int qx = x - r; qx <= x + r; qx++)
-                    if (qy >= 0 && qy < h && qx >= 0 && qx < w) s += src[(size_t)qy * w + qx], m++;
-            dst[(size_t)y * w + x] = (float)(s / m);
-        }
-}
-
-/* Auto mode with a variance AOV (the colour's luminance variance): pass k's variance is the
- * geometric mean of two estimates, the AOV shared out in proportion to the pass's share of the
- * light in a 5x5 window (in the pass's demodulated units), and local moments of the pass itself
- * (what is used without an AOV). Either alone loses somewhere: the moments count texture-free
- * signal gradients as noise and over-blur at 16 spp (atrium relMSE 0.0186 against 0.0091), the
- * shared AOV misattributes at 4 spp (box 0.0030 against 0.0027); figures in eawdenoise(1). */
-static void pass_variance(const eaw_passes *ps, int k, const eaw_frame *g, const float *mask,
-                          int threads, float *out, float *tmp)
-{
-    const int w = g->width, h = g->height;
-    const size_t n = (size_t)w * (size_t)h;
-    float *a = tmp, *b = tmp + n, *ba = tmp + 2 * n, *bb = tmp + 3 * n;
-    for (size_t i = 0; i < n; i++) {
-        float mk = 0, ms = 0;
-        for (int j = 0; j < EAW_LIGHT_COUNT; j++) {
-            if (!ps->in[j][0]) continue;
-            const float *const *c = ps->colp[j / 2];
-            float m = luma(c[0][i] * ps->in[j][0][i], c[1][i] * ps->in[j][1][i],
-                           c[2][i] * ps->in[j][2][i]);
-            if (!(m > 0)) m = 0;
-            ms += m;
-            if (j == k) mk = m;
-        }
-        a[i] = mk;
-        b[i] = ms;
-    }
-    box(a, w, h, 2, ba);
-    box(b, w, h, 2, bb);
-    const float *const *c = ps->colp[k / 2];
-    for (size_t i = 0; i < n; i++) {
-        float lc = luma(c[0][i], c[1][i], c[2][i]), v = g->variance[i];
-        float sh = bb[i] > 0 ? ba[i] / bb[i] : 0;
-        out[i] =
-            lc >= EAW_PASSES_COL_EPS && sh > 0 && isfinite(v) && v > 0 ? sh * v / (lc * lc) : 0;
-    }
-    /* Local moments of the pass's luminance, as auto mode computes them without an AOV. */
-    float *lum = tmp, *valid = tmp + n, *ipf = tmp + 2 * n, *vm = tmp + 3 * n;
-    for (size_t i = 0; i < n; i++) {
-        valid[i] = mask[i] == 0;
-        lum[i] = luma(ps->in[k][0][i], ps->in[k][1][i], ps->in[k][2][i]);
-        ipf[i] = 0;
-    }
-    const float *const *pos = g->position[0] ? g->position : NULL;
-    const float *const *nrm = g->normal[0] ? g->normal : NULL;
-    if (pos) eaw_auto_footprint(pos, valid, w, h, threads, ipf);
-    eaw_auto_var_moments(lum, valid, nrm, pos, ipf, w, h, threads, vm);
-    for (size_t i = 0; i < n; i++)
-        out[i] = sqrtf(out[i] * vm[i]);
-}
-
 static int all_zero(const float *const p[3], size_t n)
 {
     for (int c = 0; c < 3; c++)
@@ -318,13 +247,7 @@ eaw_result eaw_passes_run(eaw_passes *ps, const eaw_frame *guides, const float *
     double t0 = now();
     const size_t n = (size_t)guides->width * (size_t)guides->height;
     float *mask = malloc(n * sizeof *mask);
-    /* The variance of each pass and the scratch of its estimate (auto mode with an AOV only). */
-    float *vbuf = guides->variance && params->mode == EAW_MODE_AUTO ? malloc(5 * n * sizeof(float))
-                                                                    : calloc(1, sizeof(float));
-    const int threads = params->threads > 0 ? params->threads : omp_get_max_threads();
-    if (!mask || !vbuf) {
-        free(mask);
-        free(vbuf);
+    if (!mask) {
         snprintf(err, errlen, "out of memory");
         return EAW_ERR_NOMEM;
     }
@@ -356,16 +279,11 @@ eaw_result eaw_passes_run(eaw_passes *ps, const eaw_frame *guides, const float *
             ps->out[k][c] = malloc(n * sizeof(float));
             if (!ps->out[k][c]) {
                 free(mask);
-                free(vbuf);
                 snprintf(err, errlen, "out of memory");
                 return EAW_ERR_NOMEM;
             }
         }
         fr.variance = NULL; /* a variance AOV is the colour's, not this pass's */
-        if (guides->variance && params->mode == EAW_MODE_AUTO) {
-            pass_variance(ps, k, guides, mask, threads, vbuf, vbuf + n);
-            fr.variance = vbuf;
-        }
         fr.background = mask;
         eaw_params p = *params;
         if (sigma && sigma[k] > 0) {
@@ -379,7 +297,6 @@ eaw_result eaw_passes_run(eaw_passes *ps, const eaw_frame *guides, const float *
         eaw_result res = eaw_filter(&fr, ps->out[k], &p, &r);
         if (res != EAW_OK) {
             free(mask);
-            free(vbuf);
             snprintf(err, errlen, "filtering %s failed: %s", ps->light[k].pass,
                      eaw_result_string(res));
             return res;
@@ -397,7 +314,6 @@ eaw_result eaw_passes_run(eaw_passes *ps, const eaw_frame *guides, const float *
         st->seconds = now() - t1;
     }
     free(mask);
-    free(vbuf);
 
     const float *light[EAW_LIGHT_COUNT][3];
     for (int k = 0; k < EAW_LIGHT_COUNT; k++)
