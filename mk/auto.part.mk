@@ -1,5 +1,6 @@
 # mk/auto.part.mk: tests/bench/auto: literal over an oracle sigma grid against --mode auto on the
-# tracer scenes (needs `make testdata`). `make bench-auto` prints relMSE/SSIM/time tables.
+# tracer scenes (needs `make testdata`). `make bench-auto` prints relMSE/SSIM tables, the 1080p
+# time of literal and auto side by side, and the time and error of each skip.
 BENCH_AUTO = $(BUILD)/bench_auto
 BENCH_AUTO_ARGS ?=
 
@@ -12,6 +13,7 @@ bench: bench-auto
 bench-auto: $(BENCH_AUTO) | testdata
 	nice -n 10 $(BENCH_AUTO) --dir $(TESTDATA) $(BENCH_AUTO_ARGS)
 	nice -n 10 $(BENCH_AUTO) --dir $(TESTDATA) --time-1080
+	nice -n 10 $(BENCH_AUTO) --dir $(TESTDATA) --skips
 
 # The auto-mode level kernel vectorises (exp polynomial, fminf, fabsf) only without errno/trap
 # semantics and with finite math; auto.c hands it finite planes only (non-finite guides are

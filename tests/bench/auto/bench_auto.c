@@ -156,6 +156,13 @@ static double cpu_s(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+static double thread_cpu_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -240,7 +247,7 @@ static int time_1080(const char *dir, const char *const *variants, int nvar, int
 
 /* The skips, per scene and spp: auto mode with its skips, with --no-skip (tile and constant-term
  * skips off), and --levels auto (at most the same 5 levels) against 5 fixed levels; medians of
- * reps interleaved runs, and the relative change of relMSE. */
+ * reps interleaved runs (CPU time of one thread), and the relative change of relMSE. */
 static int skips_table(const char *dir, const char *scenes, const char *spps, int reps)
 {
     enum { MAXR = 64 };
@@ -276,9 +283,12 @@ static int skips_table(const char *dir, const char *scenes, const char *spps, in
                     p.mode = EAW_MODE_AUTO;
                     p.no_skip = v == 1;
                     p.levels_auto = v == 2;
-                    double t0 = now_s();
+                    /* One thread, timed in its own CPU seconds: at 256x256 two threads'
+                     * barriers and wall time on a shared machine would time the scheduler. */
+                    p.threads = 1;
+                    double t0 = thread_cpu_s();
                     if (eaw_filter(&fr, o, &p, &rep[v]) != EAW_OK) return 1;
-                    t[v][r] = now_s() - t0;
+                    t[v][r] = thread_cpu_s() - t0;
                     if (r == 0) metrics(&ref, (const float *const *)o, &rel[v], &ss);
                 }
             double ta = median_of(t[0], reps), tb = median_of(t[1], reps),
