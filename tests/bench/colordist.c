@@ -171,8 +171,10 @@ int main(int argc, char **argv)
         int dist;
         eaw_isa isa;
         float sc;
-    } cmp[] = {
-        {0, EAW_ISA_REFERENCE, 1.0f}, {1, EAW_ISA_REFERENCE, 0.25f}, {1, EAW_ISA_AUTO, 0.25f}};
+    } cmp[] = {{0, EAW_ISA_REFERENCE, 1.0f},
+               {0, EAW_ISA_AUTO, 0.25f},
+               {1, EAW_ISA_REFERENCE, 0.25f},
+               {1, EAW_ISA_AUTO, 0.25f}};
     for (size_t j = 0; j < sizeof cmp / sizeof cmp[0]; j++) {
         p.isa = cmp[j].isa;
         p.sigma_color = cmp[j].sc;

@@ -35,8 +35,8 @@ typedef struct timing {
 } timing;
 
 /* Medians over runs calls; wall = 0 when the ISA is not available, < 0 on error. */
-static timing bench(const eaw_frame *f, float *const out[3], eaw_isa isa, int threads, int levels,
-                    int runs)
+static timing bench_cd(const eaw_frame *f, float *const out[3], eaw_isa isa, int threads,
+                       int levels, int runs, eaw_color_distance cd)
 {
     eaw_params p;
     eaw_params_default(&p);
@@ -46,6 +46,7 @@ static timing bench(const eaw_frame *f, float *const out[3], eaw_isa isa, int th
     p.sigma_color = 0.5f;
     p.sigma_normal = 0.2f;
     p.sigma_position = 0.3f;
+    p.color_distance = cd;
     double t[64], c[64];
     timing r = {0, 0};
     for (int k = 0; k < runs; k++) {
@@ -64,6 +65,12 @@ static timing bench(const eaw_frame *f, float *const out[3], eaw_isa isa, int th
     r.wall = t[runs / 2];
     r.cpu = c[runs / 2];
     return r;
+}
+
+static timing bench(const eaw_frame *f, float *const out[3], eaw_isa isa, int threads, int levels,
+                    int runs)
+{
+    return bench_cd(f, out, isa, threads, levels, runs, EAW_COLOR_DISTANCE_LINEAR);
 }
 
 int main(int argc, char **argv)
@@ -132,6 +139,11 @@ int main(int argc, char **argv)
                eaw_isa_name(isas[k]), 1e3 * t1.wall, 1e3 * t1.cpu, 1e3 * t2.wall, 1e3 * t2.cpu,
                t1.wall / t2.wall, 1e9 * t2.wall / ((double)n * levels));
         if (isas[k] == eaw_isa_detect()) best2 = t2.wall;
+    }
+    if (best2 > 0) { /* the log colour distance (issue 9): T(c) planes per level */
+        timing tl = bench_cd(&f, out, eaw_isa_detect(), 2, levels, runs, EAW_COLOR_DISTANCE_LOG);
+        printf("%-9s --color-distance log, 2 threads: wall %7.1f ms cpu %7.1f ms (%.2fx linear)\n",
+               eaw_isa_name(eaw_isa_detect()), 1e3 * tl.wall, 1e3 * tl.cpu, tl.wall / best2);
     }
     const char *ref = getenv("KERNEL_BENCH_REF");
     if (!ref || strcmp(ref, "0")) {

@@ -173,7 +173,7 @@ static double range(const float *const col[3], size_t n)
 
 static const eaw_isa fast[3] = {EAW_ISA_SCALAR, EAW_ISA_AVX2, EAW_ISA_AVX512};
 
-static void test_scene(const char *path, int levels)
+static void test_scene(const char *path, int levels, int nsig)
 {
     scene s;
     if (!load(path, &s)) {
@@ -185,7 +185,7 @@ static void test_scene(const char *path, int levels)
     const double tol = 1e-5 * range(col, n);
     planes want = planes_new(n), got = planes_new(n), lin = planes_new(n), ref = planes_new(n);
     const float sigmas[2] = {0.25f, 1.0f};
-    for (int si = 0; si < 2; si++) {
+    for (int si = 0; si < nsig; si++) {
         const float sc = sigmas[si];
         oracle(&s, col, levels, sc, 0.2, 0.5, want.o);
         CHECK(run(&s, col, EAW_ISA_REFERENCE, 2, EAW_COLOR_DISTANCE_LOG, sc, ref.o, NULL) ==
@@ -301,7 +301,7 @@ int main(void)
     const char *root = getenv("ROOT");
     char path[4096];
     snprintf(path, sizeof path, "%s/tests/data/blender34_4spp.exr", root ? root : ".");
-    test_scene(path, 5);
+    test_scene(path, 5, 2);
     test_off_and_args(path);
     test_nonfinite(path);
     /* A tracer scene (make testdata) when present: larger, so every level has an interior. */
@@ -309,7 +309,7 @@ int main(void)
     FILE *f = fopen(path, "rb");
     if (f) {
         fclose(f);
-        test_scene(path, 5);
+        test_scene(path, 5, 1); /* one sigma: the oracle is slow under sanitizers */
     } else {
         printf("%s absent (make testdata): tracer scene skipped\n", path);
     }
