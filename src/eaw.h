@@ -73,7 +73,9 @@ const char *eaw_isa_name(eaw_isa isa);
  * dominate the weight on HDR input; the filtered values stay linear either way. */
 typedef enum eaw_color_distance {
     EAW_COLOR_DISTANCE_LINEAR = 0, /* |c(p) - c(q)|^2, the DESIGN contract (default) */
-    EAW_COLOR_DISTANCE_LOG = 1     /* |T(c(p)) - T(c(q))|^2 */
+    EAW_COLOR_DISTANCE_LOG = 1     /* |T(c(p)) - T(c(q))|^2; on the fast paths 3 more scratch
+                                      planes and one pass per level computing T, about 1.2-1.5x
+                                      the linear time at 1080p */
 } eaw_color_distance;
 
 /* Filter parameters. Sigmas are the standard deviations σ of the DESIGN contract; the seed
