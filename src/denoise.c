@@ -177,6 +177,20 @@ static eaw_result load_emission(eaw_denoise_job *j, eaw_exr *in, int part, const
     return EAW_OK;
 }
 
+/* The names of the emission passes load_emission reads, appended to names; returns the count. */
+static int emission_names(const eaw_exr *in, int part, const char *layer, char nm[12][300],
+                          const char **names, int n)
+{
+    static const char *const passes[4] = {"Emit", "Emission", "Env", "Environment"};
+    for (int k = 0; k < 4; k++)
+        for (int c = 0; c < 3; c++) {
+            char *d = nm[3 * k + c];
+            snprintf(d, 300, "%s%s%s.%c", layer, layer[0] ? "." : "", passes[k], "RGB"[c]);
+            if (eaw_exr_find(&in->parts[part], d) >= 0) names[n++] = d;
+        }
+    return n;
+}
+
 eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
                             eaw_denoise_job **jobp, char *err, size_t errlen, const char **errfile)
 {
@@ -280,7 +294,7 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
         /* One decode per part for every channel used: each eaw_exr_load call inflates every
          * chunk of the part again, whatever channels it keeps. */
         for (int p = 0; p < in->nparts; p++) {
-            enum { MAXN = 3 * (EAW_AOV_COUNT + EAW_LIGHT_COUNT + EAW_LIGHT_GROUPS) };
+            enum { MAXN = 3 * (EAW_AOV_COUNT + EAW_LIGHT_COUNT + EAW_LIGHT_GROUPS + 4) };
             const char *names[MAXN];
             int n = 0;
             for (int k = 0; k < EAW_AOV_COUNT; k++) {
@@ -293,6 +307,11 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
                 n += eaw_aov_channel_names(in, ref, names + n);
             }
             if (o->passes) n = eaw_passes_channel_names(in, &j->passes, p, names, n, MAXN);
+            /* Emit and Env in the same decode (load_emission then finds them loaded). */
+            char emnm[12][300];
+            if ((o->params.mode == EAW_MODE_AUTO || o->passes) &&
+                p == st->map.aov[EAW_AOV_COLOR].part)
+                n = emission_names(in, p, st->map.layer, emnm, names, n);
             if (!n) continue;
             r = eaw_exr_load(in, p, names, n, err, errlen);
             if (r != EAW_OK) goto fail;
