@@ -81,6 +81,13 @@ int eaw_auto_blur3(const float *src, int w, int h, int threads, float *dst);
 #include <stdlib.h>
 
 #define ALWAYS_INLINE inline __attribute__((always_inline))
+/* GCC vectorises these plain loops when told to; clang vectorises them where it can by itself
+ * and warns (-Wpass-failed) about the inlined copies it cannot. */
+#if defined(__clang__)
+#define AK_SIMD
+#else
+#define AK_SIMD _Pragma("omp simd")
+#endif
 
 /* Row y of the binomial 3x3 blur of src into dst, through the row buffer v (w + 2 floats):
  * down the column, then along the row; the taps outside the image are weighted 0. */
@@ -90,10 +97,10 @@ static ALWAYS_INLINE void ak_blur_row(const float *src, int w, int h, int y, flo
     const float *rm = y > 0 ? r0 - w : r0, *rp = y + 1 < h ? r0 + w : r0;
     const float km = y > 0 ? 0.25f : 0.0f, kp = y + 1 < h ? 0.25f : 0.0f;
     v[0] = v[w + 1] = 0;
-#pragma omp simd
+    AK_SIMD
     for (int x = 0; x < w; x++)
         v[x + 1] = km * rm[x] + 0.5f * r0[x] + kp * rp[x];
-#pragma omp simd
+    AK_SIMD
     for (int x = 0; x < w; x++)
         dst[x] = 0.25f * v[x] + 0.5f * v[x + 1] + 0.25f * v[x + 2];
 }
