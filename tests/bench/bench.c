@@ -397,7 +397,7 @@ int main(int argc, char **argv)
     int nscenes = quick ? 1 : 5, nspp = quick ? 1 : 3;
     const int *spps = quick ? spp_all + 1 : spp_all;
     int lv_lo = quick ? 3 : 1, lv_hi = quick ? 5 : 8, lv_step = quick ? 2 : 1;
-    /* A coarse sigma grid (3 x 2 x 2, octaves apart), at every level. */
+    /* A coarse sigma grid (3 x 2 x 2, octaves apart) at 5 levels; levels 1-8 at its middle. */
     const double sc_grid[] = {0.25, 1.0, 4.0}, sn_grid[] = {0.1, 0.5}, sp_grid[] = {0.1, 1.0};
     int nsc = quick ? 2 : 3, nsn = quick ? 1 : 2, nsp = quick ? 1 : 2;
     runs = quick ? 3 : 5;
@@ -415,7 +415,8 @@ int main(int argc, char **argv)
     if (!oidn)
         printf("bench: Open Image Denoise: not available (no oidnDenoise on PATH and "
                "OIDN_DENOISE unset); its rows are marked 'absent' in results.csv\n");
-    printf("bench: %d inputs, levels %d..%d, sigma grid %dx%dx%d, median of %d runs each\n",
+    printf("bench: %d inputs, levels %d..%d, sigma grid %dx%dx%d at 5 levels, median of %d runs "
+           "each\n",
            nscenes * nspp, lv_lo, lv_hi, nsc, nsn, nsp, runs);
     double speedups[16];
     int nspeed = 0;
@@ -443,9 +444,13 @@ int main(int argc, char **argv)
             double best = INFINITY, bt = 0, bsc = 1, bsn = 0.1, bsp = 1;
             int blv = 5;
             for (int lv = lv_lo; lv <= lv_hi; lv += lv_step) {
+                /* The sigma grid at 5 levels (3 in the quick run); the other level counts at
+                 * the grid's middle setting, which keeps the full run in minutes. */
+                int grid = lv == (quick ? 3 : 5);
                 for (int a = 0; a < nsc; a++)
                     for (int b = 0; b < nsn; b++)
                         for (int c = 0; c < nsp; c++) {
+                            if (!grid && !(a == 1 && b == 0 && c == 1) && !quick) continue;
                             params_of(&p, lv, sc_grid[a], sn_grid[b], sp_grid[c], EAW_ISA_AUTO);
                             double t = time_filter(&fr, &p, o, runs);
                             row(name, "eaw", lv, sc_grid[a], sn_grid[b], sp_grid[c], t, NAN, &ref,
@@ -475,6 +480,7 @@ int main(int argc, char **argv)
                     (const float *const *)o);
                 /* Auto mode (demodulation, variance guidance, automatic sigmas) at this level
                  * count; the sigma columns are 0 = chosen automatically. */
+                if (!quick && lv != 3 && lv != 5 && lv != 8) continue;
                 params_of(&p, lv, 1, 0.1, 1, EAW_ISA_AUTO);
                 p.mode = EAW_MODE_AUTO;
                 t = time_filter(&fa, &p, o, runs);
@@ -584,5 +590,9 @@ int main(int argc, char **argv)
     printf("  peak RSS of the bench process: %.0f MB; bench took %.0f s\n", ru.ru_maxrss / 1024.0,
            now_s() - t_start);
     fclose(csv);
+    snprintf(path, sizeof path, "%s/bench_out.exr", outdir);
+    remove(path);
+    snprintf(path, sizeof path, "%s/bench_cli.log", outdir);
+    remove(path);
     return 0;
 }
