@@ -303,7 +303,7 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
                 if (o->params.mode == EAW_MODE_LITERAL &&
                     (k == EAW_AOV_DEPTH || k == EAW_AOV_VARIANCE))
                     continue;
-                if (k == EAW_AOV_ALPHA && !o->output) continue;
+                if (k == EAW_AOV_ALPHA && !o->output && o->params.mode != EAW_MODE_AUTO) continue;
                 n += eaw_aov_channel_names(in, ref, names + n);
             }
             if (o->passes) n = eaw_passes_channel_names(in, &j->passes, p, names, n, MAXN);
@@ -361,9 +361,13 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
         int n = eaw_aov_channel_names(in, &st->map.aov[EAW_AOV_ALPHA], names);
         if (n)
             snprintf(st->map_names[EAW_AOV_ALPHA][0], sizeof st->map_names[0][0], "%s", names[0]);
-        if (n && o->output) {
+        if (n && (o->output || o->params.mode == EAW_MODE_AUTO)) {
             r = eaw_exr_load(in, st->map.aov[EAW_AOV_ALPHA].part, names, 1, err, errlen);
             if (r != EAW_OK) goto fail;
+            /* Auto mode passes alpha-0 pixels through untouched (eaw_frame.alpha). */
+            const eaw_part *ap = &in->parts[st->map.aov[EAW_AOV_ALPHA].part];
+            int ac = eaw_exr_find(ap, names[0]);
+            if (o->params.mode == EAW_MODE_AUTO && ac >= 0) frame->alpha = ap->channels[ac].data;
         }
     }
     if (j->cs) {
@@ -558,8 +562,9 @@ void eaw_denoise_json(FILE *out, const eaw_denoise_opts *o, const eaw_denoise_st
     eaw_json_num(out, st->report.sigma_normal);
     fputs(", \"sigma_position\": ", out);
     eaw_json_num(out, st->report.sigma_position);
-    fprintf(out, ", \"isa\": \"%s\", \"threads\": %d}", eaw_isa_name(st->report.isa_used),
-            p->threads);
+    fprintf(out, ", \"isa\": \"%s\", \"threads\": %d, \"color_distance\": \"%s\"}",
+            eaw_isa_name(st->report.isa_used), p->threads,
+            p->color_distance == EAW_COLOR_DISTANCE_LOG ? "log" : "linear");
     fprintf(out, ", \"levels_run\": %d, \"nonfinite_in\": %lld", st->report.levels_run,
             st->report.nonfinite_in);
     if (p->mode == EAW_MODE_AUTO) {
@@ -572,11 +577,13 @@ void eaw_denoise_json(FILE *out, const eaw_denoise_opts *o, const eaw_denoise_st
         fprintf(out,
                 ", \"variance\": \"%s\", \"levels_auto\": %s, \"skipped\": {\"background_pixels\": "
                 "%lld, \"noise_free_pixels\": %lld, \"tiles\": %lld, \"tiles_total\": %lld, "
-                "\"normal_term\": %s, \"position_term\": %s, \"albedo\": %s, \"levels\": %d}}",
+                "\"normal_term\": %s, \"position_term\": %s, \"albedo\": %s, \"levels\": %d, "
+                "\"alpha_zero_pixels\": %lld}}",
                 vs[r->variance_source & 3], p->levels_auto ? "true" : "false", r->pixels_background,
                 r->pixels_noise_free, r->tiles_skipped, r->tiles_total,
                 r->terms_skipped & 1 ? "true" : "false", r->terms_skipped & 2 ? "true" : "false",
-                r->terms_skipped & 4 ? "true" : "false", p->levels - r->levels_run);
+                r->terms_skipped & 4 ? "true" : "false", p->levels - r->levels_run,
+                r->pixels_alpha_zero);
     }
     eaw_passes_json(out, &st->passes);
     fputs(", \"seconds\": {\"read\": ", out);
