@@ -19,7 +19,12 @@ cmp -s default.exr linear.exr || fail "--color-distance linear differs from the 
 expect_exit 0 "$EAWDENOISE" -v --colour-distance log --sigma-color 0.3 "$IN" -o log.exr &&
     expect_msg "colour distance log"
 expect_exit 0 "$EAWDENOISE" --color-distance log --sigma-color 0.3 --isa reference "$IN" \
-    -o logref.exr
+    -o logref.exr --json
+printf '%s\n' "$OUT" | "$PY" -c 'import json,sys; j=json.load(sys.stdin); assert j["params"]["color_distance"] == "log", j["params"]' ||
+    fail "--json does not report color_distance log"
+expect_exit 0 "$EAWDENOISE" "$IN" -o default2.exr --json
+printf '%s\n' "$OUT" | "$PY" -c 'import json,sys; j=json.load(sys.stdin); assert j["params"]["color_distance"] == "linear", j["params"]' ||
+    fail "--json does not report color_distance linear"
 expect_exit 0 "$EAWDENOISE" --sigma-color 0.3 "$IN" -o lin03.exr
 # Log against linear at the same sigma: visibly different; fast against reference: within the
 # documented 1e-5 of the image range (eawdiff's max absolute difference, range about 4.3).
