@@ -3,7 +3,7 @@
 DEB_PKGS = gcc g++ make pkg-config libopenexr-dev libimath-dev openexr libopenimageio-dev \
            openimageio-tools libopencolorio-dev opencolorio-tools libembree-dev gnuplot-nox \
            python3-numpy python3-openimageio clang-14 libclang-rt-14-dev \
-           fonts-dejavu-core
+           fonts-dejavu-core libdeflate0
 
 # Only the suite needs these: genuine peers and files (Blender, POV-Ray, GNU parallel, skimage).
 DEB_TEST_PKGS = blender python3-skimage povray parallel
