@@ -45,6 +45,30 @@ typedef struct eaw_ring {
     long long row[3];            /* image row held by each slot, -1 = none */
 } eaw_ring;
 
+/* The ring slots for row y at step s: slots[0] receives row y's forward weights, slots[1] and
+ * slots[2] hold those of rows y - s and y - 2s (-1 when above the image). need[d] is set when
+ * row y - d*s is not in the ring and must be refilled into slots[d] before row y is filtered. */
+static inline void eaw_ring_claim(const eaw_ring *G, long long y, long long s, int slots[3],
+                                  int need[3])
+{
+    int found[3] = {-1, -1, -1};
+    for (int d = 1; d < 3; d++)
+        for (int i = 0; i < 3 && y - d * s >= 0; i++)
+            if (G->row[i] == y - d * s && found[d] < 0) found[d] = i;
+    int s1 = found[1], s2 = found[2];
+    need[0] = 0;
+    need[1] = y - s >= 0 && s1 < 0;
+    need[2] = y - 2 * s >= 0 && s2 < 0;
+    /* a slot that is neither a nor b */
+#define EAW_RING_OTHER(a, b) ((a) != 0 && (b) != 0 ? 0 : (a) != 1 && (b) != 1 ? 1 : 2)
+    if (need[1]) s1 = EAW_RING_OTHER(s2, -1);
+    if (need[2]) s2 = EAW_RING_OTHER(s1, -1);
+    slots[0] = EAW_RING_OTHER(s1, s2);
+#undef EAW_RING_OTHER
+    slots[1] = s1;
+    slots[2] = s2;
+}
+
 /* Filters row y of one level into L->o, with this thread's ring (rows of one level, visited
  * in any order; fastest in the interleaved order); returns nonzero when an output is not
  * finite or, with L->scan, a centre's colour or active guide is not finite. */

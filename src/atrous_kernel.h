@@ -352,21 +352,6 @@ static void rowctx_init(rowctx *R, const eaw_level *L, eaw_ring *G, long long y,
     R->fw = G->w + (size_t)slot * G->slot + G->pad;
 }
 
-/* The ring slot holding row y, or -1. */
-static int find_slot(const eaw_ring *G, long long y)
-{
-    for (int i = 0; i < 3; i++)
-        if (G->row[i] == y) return i;
-    return -1;
-}
-
-static int free_slot(int a, int b)
-{
-    for (int i = 0; i < 3; i++)
-        if (i != a && i != b) return i;
-    return -1;
-}
-
 /* Fills ring slot `slot` with the forward weights of row y (no output). */
 static void refill(const eaw_level *L, eaw_ring *G, long long y, int slot)
 {
@@ -412,18 +397,11 @@ static ALWAYS_INLINE int row_body(const rowctx *R, const int UC, const int UG, c
 int ROW_FN(const eaw_level *L, int y, eaw_ring *G)
 {
     const long long s = L->s;
-    int s1 = y - s >= 0 ? find_slot(G, y - s) : -1;
-    int s2 = y - 2 * s >= 0 ? find_slot(G, y - 2 * s) : -1;
-    if (y - s >= 0 && s1 < 0) {
-        s1 = free_slot(s2, -1);
-        refill(L, G, y - s, s1);
-    }
-    if (y - 2 * s >= 0 && s2 < 0) {
-        s2 = free_slot(s1, -1);
-        refill(L, G, y - 2 * s, s2);
-    }
-    const int slot = free_slot(s1, s2);
-    const int slots[3] = {slot, s1, s2};
+    int slots[3], need[3];
+    eaw_ring_claim(G, y, s, slots, need);
+    for (int d = 1; d < 3; d++)
+        if (need[d]) refill(L, G, y - d * s, slots[d]);
+    const int slot = slots[0];
     rowctx R;
     rowctx_init(&R, L, G, y, slot, slots);
     G->row[slot] = y;

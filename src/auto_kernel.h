@@ -380,20 +380,6 @@ static void ak_rowinit(akrow *R, const eaw_auto_level *L, eaw_ring *G, long long
     R->fw = G->w + (size_t)slot * G->slot + G->pad;
 }
 
-static int ak_find_slot(const eaw_ring *G, long long y)
-{
-    for (int i = 0; i < 3; i++)
-        if (G->row[i] == y) return i;
-    return -1;
-}
-
-static int ak_free_slot(int a, int b)
-{
-    for (int i = 0; i < 3; i++)
-        if (i != a && i != b) return i;
-    return -1;
-}
-
 static void ak_refill(const eaw_auto_level *L, eaw_ring *G, long long y, int slot)
 {
     const int none[3] = {-1, -1, -1};
@@ -443,18 +429,11 @@ static ALWAYS_INLINE long long ak_row_body(const akrow *R, const int HN, const i
 long long ROW_FN(const eaw_auto_level *L, int y, eaw_ring *G)
 {
     const long long s = L->s;
-    int s1 = y - s >= 0 ? ak_find_slot(G, y - s) : -1;
-    int s2 = y - 2 * s >= 0 ? ak_find_slot(G, y - 2 * s) : -1;
-    if (y - s >= 0 && s1 < 0) {
-        s1 = ak_free_slot(s2, -1);
-        ak_refill(L, G, y - s, s1);
-    }
-    if (y - 2 * s >= 0 && s2 < 0) {
-        s2 = ak_free_slot(s1, -1);
-        ak_refill(L, G, y - 2 * s, s2);
-    }
-    const int slot = ak_free_slot(s1, s2);
-    const int slots[3] = {slot, s1, s2};
+    int slots[3], need[3];
+    eaw_ring_claim(G, y, s, slots, need);
+    for (int d = 1; d < 3; d++)
+        if (need[d]) ak_refill(L, G, y - d * s, slots[d]);
+    const int slot = slots[0];
     akrow R;
     ak_rowinit(&R, L, G, y, slot, slots);
     G->row[slot] = y;
