@@ -3,6 +3,8 @@
 $(BUILD)/colordist: tests/bench/colordist.c $(LIBA)
 	$(CC) $(CFLAGS_BASE) $(CFLAGS) -o $@ $< $(LIBA) $(LDLIBS_BASE) $(LDLIBS_CXX)
 
+# `make bench` runs it too (issue 9: measured in make bench against linear).
 .PHONY: bench-colordist
-bench-colordist: $(BUILD)/colordist
+bench: bench-colordist
+bench-colordist: $(BUILD)/colordist | testdata
 	nice -n 10 sh tests/bench/colordist.sh $(BUILD)/colordist $(TESTDATA)
