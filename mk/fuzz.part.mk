@@ -35,8 +35,13 @@ fuzz: $(FUZZ_TARGETS:%=$(FUZZ_BUILD)/%)
 $(FUZZ_BUILD)/obj:
 	mkdir -p $@
 
+# The row kernels (atrous_*.c, auto_kernel*.c: dozens of always-inlined instantiations) take
+# clang-14 minutes each at -O1 under ASan+UBSan (auto_kernel_avx512.c: over 2 min and 1.7 GB),
+# which made the fuzz build the longest CI stage; at -O0 they take seconds, still instrumented.
+FUZZ_O0 = $(if $(filter atrous_fast atrous_avx2 atrous_avx512 auto_kernel auto_kernel_avx2 auto_kernel_avx512,$*),-O0)
+
 $(FUZZ_BUILD)/obj/%.o: src/%.c $(wildcard src/*.h) | $(FUZZ_BUILD)/obj
-	$(FUZZ_CC) $(FUZZ_CFLAGS) \
+	$(FUZZ_CC) $(FUZZ_CFLAGS) $(FUZZ_O0) \
 	    $(if $(findstring _avx512,$*),$(FUZZ_ISAFLAGS_avx512),$(if $(findstring _avx2,$*),$(FUZZ_ISAFLAGS_avx2))) \
 	    -c $< -o $@
 
