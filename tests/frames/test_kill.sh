@@ -27,8 +27,9 @@ complete_only() {
 mkdir out
 SEED=${KILL_SEED:-$(od -An -N2 -tu2 /dev/urandom | tr -d ' ')}
 echo "kill seed $SEED"
-hits=0 round=0
-while [ $round -lt 6 ]; do
+hits=0 round=0 tries=0
+while [ $round -lt 6 ] && [ $tries -lt 40 ]; do
+    tries=$((tries + 1))
     # A random moment of what is left: after a random count of frames more are out (polled),
     # plus a random part of one frame's time, so that the kill lands anywhere in a frame.
     before=$(ls out | grep -c '^d_')
@@ -49,6 +50,14 @@ while [ $round -lt 6 ]; do
     done_now=$(ls out | grep -c '^d_')
     [ "$done_now" -lt $N ] && hits=$((hits + 1))
     complete_only "after kill $round"
+    if [ $hits -eq 0 ] && [ "$done_now" -eq $N ]; then
+        # The run ended before the kill (a short frame, a fast machine): start the sequence
+        # again, so that the kills still land somewhere in it.
+        echo "round $round: the run finished before the kill; again from no output"
+        rm -f out/d_*.exr
+        round=$((round + 1))
+        continue
+    fi
     echo "round $round: killed after $more more frames + ${d}s: $done_now done, $(ls -a out | grep -c eawtmp) temporaries"
     round=$((round + 1))
 done
