@@ -128,15 +128,9 @@ static void mark_color(const float *const src[3], float *clean[3], float *ok, un
 static int run_rows(const eaw_level *L, eaw_row_fn row, const int *order, int threads)
 {
     int bad = 0, nomem = 0;
-    /* Pads: the widest vector (16 lanes) read past either end of a weight row. */
-    const long long pad = 32, stride = L->w + 2 * pad;
 #pragma omp parallel num_threads(threads) reduction(| : bad, nomem)
     {
-        eaw_ring ring = {calloc((size_t)(3 * 12 * stride), sizeof(float)),
-                         stride,
-                         pad,
-                         12 * stride,
-                         {-1, -1, -1}};
+        eaw_ring ring = eaw_ring_new(L->w);
         nomem = ring.w == NULL;
         unsigned csr = eaw_fp_enter();
 #pragma omp for schedule(static)

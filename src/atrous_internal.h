@@ -4,6 +4,8 @@
 
 #include "eaw.h"
 
+#include <stdlib.h>
+
 /* One filter run after argument checking. A guide plane set is NULL when its term is off
  * (AOV absent or σ = INFINITY); then that term is not evaluated at all. */
 typedef struct eaw_job {
@@ -44,6 +46,16 @@ typedef struct eaw_ring {
     long long stride, pad, slot; /* slot = 12 * stride */
     long long row[3];            /* image row held by each slot, -1 = none */
 } eaw_ring;
+
+/* A thread's ring for rows of width w; ring.w is NULL when out of memory (free it with free).
+ * The pads take the widest vector (16 lanes) read past either end of a weight row. */
+static inline eaw_ring eaw_ring_new(long long w)
+{
+    const long long pad = 32, stride = w + 2 * pad;
+    eaw_ring r = {
+        calloc((size_t)(3 * 12 * stride), sizeof(float)), stride, pad, 12 * stride, {-1, -1, -1}};
+    return r;
+}
 
 /* The ring slots for row y at step s: slots[0] receives row y's forward weights, slots[1] and
  * slots[2] hold those of rows y - s and y - 2s (-1 when above the image). need[d] is set when

@@ -123,15 +123,9 @@ static long long run_level(const eaw_auto_level *L, eaw_auto_row_fn row, int *or
             order[k++] = (int)y;
     long long skipped = 0;
     int nomem = 0;
-    /* Pads: the widest vector (16 lanes) read past either end of a weight row. */
-    const long long pad = 32, stride = L->w + 2 * pad;
 #pragma omp parallel num_threads(threads) reduction(+ : skipped) reduction(| : nomem)
     {
-        eaw_ring ring = {calloc((size_t)(3 * 12 * stride), sizeof(float)),
-                         stride,
-                         pad,
-                         12 * stride,
-                         {-1, -1, -1}};
+        eaw_ring ring = eaw_ring_new(L->w);
         nomem = ring.w == NULL;
         unsigned csr = eaw_fp_enter();
 #pragma omp for schedule(static)
