@@ -7,6 +7,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <time.h>
 
 #include "atrous_internal.h"
@@ -50,6 +51,21 @@ static double now_s(void)
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* The planes: ~100 MB at 1080p, fresh pages on every call. In 4 KiB pages their first touch
+ * took about a third of the set-up passes' time (26k page faults); 2 MiB-aligned and advised
+ * for transparent huge pages it is ~50 faults (Linux; elsewhere an ordinary allocation). */
+static void *alloc_planes(size_t bytes)
+{
+    const size_t huge = (size_t)1 << 21;
+    if (bytes < huge) return malloc(bytes ? bytes : 1);
+    bytes = (bytes + huge - 1) & ~(huge - 1);
+    void *m = aligned_alloc(huge, bytes);
+#ifdef MADV_HUGEPAGE
+    if (m) madvise(m, bytes, MADV_HUGEPAGE); /* advice only: failure changes nothing */
+#endif
+    return m;
 }
 
 /* The demodulation factor of channel c at pixel i (1 for background or without albedo). */
@@ -207,8 +223,8 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
      * and planes not live at the same time are shared. */
     const size_t NF = params->levels_auto ? 14 : 13;
     const int ntile = (w + EAW_AUTO_TILE - 1) / EAW_AUTO_TILE;
-    float *mem = malloc(NF * n * sizeof(float));
-    unsigned char *bytes = malloc(3 * n + (size_t)ntile * h);
+    float *mem = alloc_planes(NF * n * sizeof(float));
+    unsigned char *bytes = alloc_planes(3 * n + (size_t)ntile * h);
     int *order = malloc((size_t)h * sizeof *order);
     if (!mem || !bytes || !order) {
         free(mem);
@@ -333,7 +349,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     float *gcopy = NULL;
     const float *nrm_s[3], *pos_s[3];
     if (nbadg) {
-        gcopy = malloc(6 * n * sizeof(float));
+        gcopy = alloc_planes(6 * n * sizeof(float));
         if (!gcopy) {
             free(mem);
             free(bytes);
