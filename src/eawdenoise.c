@@ -30,16 +30,16 @@ static void usage(FILE *out)
           "\n"
           "Filter:\n"
           "  -l, --levels N           a-trous levels, step 2^i (default 5)\n"
-          "      --sigma-color S      colour sigma; the seed GLSL's c_phi = S^2 (default 1)\n"
-          "      --sigma-normal S     normal sigma, divided by the step (default 0.1)\n"
-          "      --sigma-position S   position sigma, in scene units (default 1)\n"
+          "      --mode auto          albedo demodulation, variance-guided weights and automatic\n"
+          "                           sigmas (default; SVGF-style; AUTO MODE in eawdenoise(1))\n"
+          "      --mode literal       the seed's filter exactly, with the literal sigmas below\n"
+          "      --sigma-color S      literal: colour sigma; GLSL c_phi = S^2 (default 1)\n"
+          "      --sigma-normal S     literal: normal sigma, divided by the step (default 0.1)\n"
+          "      --sigma-position S   literal: position sigma, in scene units (default 1)\n"
           "                           a sigma of 'inf' switches that term off\n"
           "      --color-distance linear|log  literal: colour distance on c (default) or on\n"
           "                           sign(c) log(1+|c|), so highlights weigh less\n"
-          "      --mode literal       the seed's filter exactly (default)\n"
-          "      --mode auto          albedo demodulation, variance-guided weights and automatic\n"
-          "                           sigmas (SVGF-style; see AUTO MODE in eawdenoise(1))\n"
-          "  -l, --levels auto        auto mode: stop when a level changes less than the noise\n"
+          "  -l, --levels auto        auto: stop when a level changes less than the noise\n"
           "                           floor (at most 8 levels)\n"
           "      --sigma-luminance S  auto: luminance sigma, in noise deviations (default 4)\n"
           "      --auto-sigma-normal S  auto: normal sigma (default 0.5)\n"
@@ -371,7 +371,12 @@ static int parse_args(int argc, char **argv, cli *out)
 {
     eaw_denoise_opts o;
     eaw_denoise_opts_default(&o);
-    int verbose = 0, quiet = 0, json = 0, list = 0, pass_sigma_given = 0;
+    /* The CLI's default is auto mode (issue 6); the library's eaw_params_default stays literal,
+     * so a program built against libeaw keeps the seed's formula unless it asks. */
+    o.params.mode = EAW_MODE_AUTO;
+    int verbose = 0, quiet = 0, json = 0, list = 0, pass_sigma_given = 0, mode_given = 0;
+    /* The first option given that belongs to one mode only, to refuse it in the other. */
+    const char *literal_opt = NULL, *auto_opt = NULL;
     const char *output = NULL, *oidn_input = NULL; /* --hdr/--ldr FILE */
     memset(out, 0, sizeof *out);
     out->shard_n = 1;
@@ -386,6 +391,7 @@ static int parse_args(int argc, char **argv, cli *out)
         switch (c) {
         case 'l':
             if (strcmp(optarg, "auto") == 0) {
+                if (!auto_opt) auto_opt = "--levels auto";
                 o.params.levels_auto = 1;
                 o.params.levels = 8; /* the most --levels auto runs */
                 break;
@@ -394,18 +400,22 @@ static int parse_args(int argc, char **argv, cli *out)
             o.params.levels_auto = 0;
             break;
         case OPT_SIGMA_L:
+            if (!auto_opt) auto_opt = "--sigma-luminance";
             if (!parse_sigma("--sigma-luminance", optarg, &o.params.sigma_luminance))
                 return EXIT_USAGE;
             break;
         case OPT_AUTO_SIGMA_N:
+            if (!auto_opt) auto_opt = "--auto-sigma-normal";
             if (!parse_sigma("--auto-sigma-normal", optarg, &o.params.auto_sigma_normal))
                 return EXIT_USAGE;
             break;
         case OPT_POS_SCALE:
+            if (!auto_opt) auto_opt = "--position-scale";
             if (!parse_sigma("--position-scale", optarg, &o.params.position_scale))
                 return EXIT_USAGE;
             break;
         case OPT_VAR_EST:
+            if (!auto_opt) auto_opt = "--variance-estimator";
             if (strcmp(optarg, "moments") == 0)
                 o.params.variance_estimator = 1;
             else if (strcmp(optarg, "mad") == 0)
@@ -432,25 +442,30 @@ static int parse_args(int argc, char **argv, cli *out)
             o.wopts.threads = o.params.threads;
             break;
         case OPT_SIGMA_C:
+            if (!literal_opt) literal_opt = "--sigma-color";
             if (!parse_sigma("--sigma-color", optarg, &o.params.sigma_color)) return EXIT_USAGE;
             break;
         case OPT_COLOR_DISTANCE:
+            if (!literal_opt) literal_opt = "--color-distance";
             if (strcmp(optarg, "linear") == 0)
                 o.params.color_distance = EAW_COLOR_DISTANCE_LINEAR;
             else if (strcmp(optarg, "log") == 0)
                 o.params.color_distance = EAW_COLOR_DISTANCE_LOG;
             else
-                return usage_error("--color-distance: '%s' is neither 'linear' nor 'log'%s",
-                                   optarg, "");
+                return usage_error("--color-distance: '%s' is neither 'linear' nor 'log'%s", optarg,
+                                   "");
             break;
         case OPT_SIGMA_N:
+            if (!literal_opt) literal_opt = "--sigma-normal";
             if (!parse_sigma("--sigma-normal", optarg, &o.params.sigma_normal)) return EXIT_USAGE;
             break;
         case OPT_SIGMA_P:
+            if (!literal_opt) literal_opt = "--sigma-position";
             if (!parse_sigma("--sigma-position", optarg, &o.params.sigma_position))
                 return EXIT_USAGE;
             break;
         case OPT_MODE:
+            mode_given = 1;
             if (strcmp(optarg, "literal") == 0)
                 o.params.mode = EAW_MODE_LITERAL;
             else if (strcmp(optarg, "auto") == 0)
@@ -587,8 +602,8 @@ static int parse_args(int argc, char **argv, cli *out)
         case OPT_HDR:
         case OPT_LDR:
             if (oidn_input)
-                return usage_error("one input at a time; '%s' is extra ('%s' came first)",
-                                   optarg, oidn_input);
+                return usage_error("one input at a time; '%s' is extra ('%s' came first)", optarg,
+                                   oidn_input);
             oidn_input = optarg;
             if (c == OPT_LDR && !o.colorspace) o.colorspace = "sRGB";
             break;
@@ -610,16 +625,19 @@ static int parse_args(int argc, char **argv, cli *out)
         return usage_error("one input at a time; '%s' is extra%s",
                            argv[oidn_input ? optind : optind + 1], "");
     o.input = oidn_input ? oidn_input : argv[optind];
-    if (o.params.color_distance == EAW_COLOR_DISTANCE_LOG && o.params.mode != EAW_MODE_LITERAL)
-        return usage_error("--color-distance log needs --mode literal (auto mode has its own "
-                           "luminance weight)%s%s",
-                           "", "");
+    if (literal_opt && o.params.mode != EAW_MODE_LITERAL)
+        return usage_error(mode_given ? "%s is a literal-mode option: it needs --mode literal%s"
+                                      : "%s is a literal-mode option: add --mode literal (auto, "
+                                        "the default, chooses its own sigmas%s)",
+                           literal_opt, mode_given ? "" : "; see --sigma-luminance");
+    if (auto_opt && o.params.mode != EAW_MODE_AUTO)
+        return usage_error("%s is an auto-mode option: it does nothing with --mode literal%s",
+                           auto_opt, "");
     if (pass_sigma_given && !o.passes)
         return usage_error("--pass-sigma needs --passes%s%s", "", "");
     if (o.preview_compare && !o.preview)
         return usage_error("--preview-compare needs --preview FILE.png%s%s", "", "");
-    if (output && !eaw_pattern_has_token(output) &&
-        eaw_image_format_of(output) == EAW_FMT_UNKNOWN)
+    if (output && !eaw_pattern_has_token(output) && eaw_image_format_of(output) == EAW_FMT_UNKNOWN)
         return usage_error("'%s': unknown output format; name it .exr, .pfm, .hdr, .tif, .tiff "
                            "or .png%s",
                            output, "");

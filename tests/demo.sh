@@ -15,12 +15,12 @@ else
 fi
 echo "== channels and mapping (eawdenoise --list)"
 "$BUILD/eawdenoise" --list "$IN" | sed -n '/^mapping/,$p'
-echo "== denoising (eawdenoise -v)"
-"$BUILD/eawdenoise" "$IN" -o "$DIR/denoised.exr" -v
-echo "== denoising with --mode auto (albedo demodulation, variance-guided weights)"
-"$BUILD/eawdenoise" "$IN" -o "$DIR/denoised_auto.exr" --mode auto
+echo "== denoising (eawdenoise -v: auto mode, albedo demodulation, variance-guided weights)"
+"$BUILD/eawdenoise" "$IN" -o "$DIR/denoised_auto.exr" -v
+echo "== denoising with --mode literal (the seed's filter at its default sigmas)"
+"$BUILD/eawdenoise" "$IN" -o "$DIR/denoised.exr" --mode literal
 if [ -x "$BUILD/eawdiff" ]; then
-    echo "== error against the reference: input, literal (default), auto"
+    echo "== error against the reference: input, literal, auto (default)"
     "$BUILD/eawdiff" "$REF" "$IN" "$DIR/denoised.exr" "$DIR/denoised_auto.exr"
 else
     echo "== (eawdiff not built: no error figures)"

@@ -270,7 +270,8 @@ static int run_cli(const char *eawdenoise, const char *path, const char *outdir,
     pid_t pid = fork();
     if (pid == 0) {
         if (!freopen("/dev/null", "w", stdout) || !freopen(log, "w", stderr)) _exit(127);
-        execl(eawdenoise, eawdenoise, path, "-o", out, "--only-color", "-v", (char *)NULL);
+        execl(eawdenoise, eawdenoise, path, "-o", out, "--only-color", "--mode", "literal", "-v",
+              (char *)NULL);
         _exit(127);
     }
     int st = 0;

@@ -36,7 +36,7 @@ $PY "$ROOT/tests/cli/check_output.py" "$D/blender34_4spp.exr" only.exr "ViewLaye
     --only-color --half || fail "--only-color --half output"
 
 # --json parses and reports the mapping, parameters and stage times.
-expect_exit 0 "$EAWDENOISE" "$D/blender34_4spp.exr" -o j.exr --json -l 3 --sigma-color 0.5
+expect_exit 0 "$EAWDENOISE" "$D/blender34_4spp.exr" -o j.exr --json -l 3 --mode literal --sigma-color 0.5
 printf '%s' "$OUT" > report.json
 $PY - <<'PY' || fail "--json report"
 import json
@@ -51,4 +51,23 @@ for k in ("read", "filter", "write", "total"):
 assert r["seconds"]["total"] >= r["seconds"]["filter"]
 print("json ok")
 PY
+# Auto is the CLI's default mode; the auto-only and literal-only options are refused in the
+# other mode, with the message naming the option.
+expect_exit 0 "$EAWDENOISE" "$D/blender34_4spp.exr" -o jd.exr --json
+printf '%s' "$OUT" | $PY -c 'import json,sys; r=json.load(sys.stdin); assert r["params"]["mode"] == "auto", r["params"]' ||
+    fail "the default mode is not auto"
+for o in "--sigma-normal=0.2 --sigma-normal" "--sigma-position=2 --sigma-position" \
+    "--sigma-colour=1 --sigma-color"; do
+    expect_exit 2 "$EAWDENOISE" "$D/blender34_4spp.exr" -o bad.exr ${o% *} &&
+        expect_msg "eawdenoise: ${o#* } is a literal-mode option: add --mode literal (auto"
+    expect_exit 2 "$EAWDENOISE" "$D/blender34_4spp.exr" -o bad.exr --mode auto ${o% *} &&
+        expect_msg "eawdenoise: ${o#* } is a literal-mode option: it needs --mode literal;"
+done
+for o in "--levels=auto --levels auto" "--sigma-luminance=3 --sigma-luminance" \
+    "--auto-sigma-normal=1 --auto-sigma-normal" "--position-scale=2 --position-scale" \
+    "--variance-estimator=mad --variance-estimator"; do
+    expect_exit 2 "$EAWDENOISE" "$D/blender34_4spp.exr" -o bad.exr --mode literal ${o%% *} &&
+        expect_msg "eawdenoise: ${o#* } is an auto-mode option: it does nothing with --mode literal"
+done
+[ -e bad.exr ] && fail "a usage error left bad.exr"
 finish

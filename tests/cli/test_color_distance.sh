@@ -10,22 +10,27 @@ expect_exit 2 "$EAWDENOISE" --color-distance cubic "$IN" -o bad.exr &&
 [ -e bad.exr ] && fail "a usage error left bad.exr"
 expect_exit 2 "$EAWDENOISE" --color-distance "$IN" -o bad.exr
 expect_exit 2 "$EAWDENOISE" --mode auto --color-distance log "$IN" -o bad.exr &&
-    expect_msg "--color-distance log needs --mode literal"
+    expect_msg "eawdenoise: --color-distance is a literal-mode option: it needs --mode literal; see 'eawdenoise --help'"
+# Auto is the CLI's default mode, so a literal option alone is refused rather than ignored.
+expect_exit 2 "$EAWDENOISE" --color-distance log "$IN" -o bad.exr &&
+    expect_msg "eawdenoise: --color-distance is a literal-mode option: add --mode literal (auto, the default, chooses its own sigmas; see --sigma-luminance); see 'eawdenoise --help'"
+[ -e bad.exr ] && fail "a usage error left bad.exr"
 expect_exit 0 "$EAWDENOISE" --help && expect_msg "--color-distance linear|log"
 
-expect_exit 0 "$EAWDENOISE" "$IN" -o default.exr
-expect_exit 0 "$EAWDENOISE" --color-distance linear "$IN" -o linear.exr
+L="--mode literal"
+expect_exit 0 "$EAWDENOISE" $L "$IN" -o default.exr
+expect_exit 0 "$EAWDENOISE" $L --color-distance linear "$IN" -o linear.exr
 cmp -s default.exr linear.exr || fail "--color-distance linear differs from the default"
-expect_exit 0 "$EAWDENOISE" -v --colour-distance log --sigma-color 0.3 "$IN" -o log.exr &&
+expect_exit 0 "$EAWDENOISE" $L -v --colour-distance log --sigma-color 0.3 "$IN" -o log.exr &&
     expect_msg "colour distance log"
-expect_exit 0 "$EAWDENOISE" --color-distance log --sigma-color 0.3 --isa reference "$IN" \
+expect_exit 0 "$EAWDENOISE" $L --color-distance log --sigma-color 0.3 --isa reference "$IN" \
     -o logref.exr --json
 printf '%s\n' "$OUT" | "$PY" -c 'import json,sys; j=json.load(sys.stdin); assert j["params"]["color_distance"] == "log", j["params"]' ||
     fail "--json does not report color_distance log"
-expect_exit 0 "$EAWDENOISE" "$IN" -o default2.exr --json
+expect_exit 0 "$EAWDENOISE" $L "$IN" -o default2.exr --json
 printf '%s\n' "$OUT" | "$PY" -c 'import json,sys; j=json.load(sys.stdin); assert j["params"]["color_distance"] == "linear", j["params"]' ||
     fail "--json does not report color_distance linear"
-expect_exit 0 "$EAWDENOISE" --sigma-color 0.3 "$IN" -o lin03.exr
+expect_exit 0 "$EAWDENOISE" $L --sigma-color 0.3 "$IN" -o lin03.exr
 # Log against linear at the same sigma: visibly different; fast against reference: within the
 # documented 1e-5 of the image range (eawdiff's max absolute difference, range about 4.3).
 "$PY" - log.exr logref.exr lin03.exr <<'PYEOF' || fail "log distance output check"

@@ -1,5 +1,8 @@
 # test_detect.sh: AOV detection on every naming scheme (files written by OpenImageIO).
 . "$ROOT/tests/lib.sh"
+# The inputs are uniform noise in every channel, albedo included: an albedo unrelated to the
+# colour is not something auto mode's demodulation can undo (colour/albedo averaged, times
+# albedo, moves the mean), so the filtering checks here run the literal filter.
 $PY "$ROOT/tests/cli/mkdetect.py" . || { echo "cannot make inputs"; exit 1; }
 
 expect_exit 0 "$EAWDENOISE" --list blender4.exr
@@ -10,7 +13,7 @@ expect_msg "  albedo    ViewLayer.Diffuse Color.R, ViewLayer.Diffuse Color.G, Vi
 expect_msg "  depth     ViewLayer.Depth.Z"
 expect_msg "  alpha     ViewLayer.Combined.A"
 expect_msg "ViewLayer.Diffuse Indirect.R"
-expect_exit 0 "$EAWDENOISE" blender4.exr -o b4.exr
+expect_exit 0 "$EAWDENOISE" --mode literal blender4.exr -o b4.exr
 $PY "$ROOT/tests/cli/check_output.py" blender4.exr b4.exr "ViewLayer.Combined." || fail "blender4 output"
 
 expect_exit 0 "$EAWDENOISE" --list noisy.exr
@@ -24,7 +27,7 @@ expect_msg "  color     ViewLayer.Combined.R, ViewLayer.Combined.G, ViewLayer.Co
 expect_msg "  alpha     ViewLayer.Combined.A"
 expect_exit 0 "$EAWDENOISE" --list noisy.exr --color ViewLayer.Combined
 expect_msg "  color     ViewLayer.Combined.R"
-expect_exit 0 "$EAWDENOISE" noisy.exr -o noisy_out.exr
+expect_exit 0 "$EAWDENOISE" --mode literal noisy.exr -o noisy_out.exr
 $PY "$ROOT/tests/cli/check_output.py" noisy.exr noisy_out.exr "ViewLayer.Noisy Image." || fail "noisy output"
 
 expect_exit 0 "$EAWDENOISE" --list generic_lower.exr
@@ -34,7 +37,7 @@ expect_msg "  position  position.X, position.Y, position.Z"
 expect_msg "  albedo    albedo.R, albedo.G, albedo.B"
 expect_msg "  depth     Z"
 expect_msg "  alpha     A"
-expect_exit 0 "$EAWDENOISE" generic_lower.exr -o gl.exr
+expect_exit 0 "$EAWDENOISE" --mode literal generic_lower.exr -o gl.exr
 $PY "$ROOT/tests/cli/check_output.py" generic_lower.exr gl.exr "" || fail "generic output"
 
 expect_exit 0 "$EAWDENOISE" --list multipart.exr

@@ -27,7 +27,7 @@ if [ -f "$CFG" ] && command -v ocioconvert >/dev/null; then
         fail "--colorspace through OCIO differs from ocioconvert"
     $F differ got.tif enc.tif 0.01 >/dev/null || fail "nothing was filtered"
     # Blender's sRGB is a 1D LUT (srgb.spi1d): the round trip is exact to its resolution.
-    expect_exit 0 "$EAWDENOISE" enc.tif --colorspace sRGB --ocio "$CFG" --sigma-color 1e-20 -o rt.tif &&
+    expect_exit 0 "$EAWDENOISE" enc.tif --colorspace sRGB --ocio "$CFG" --mode literal --sigma-color 1e-20 -o rt.tif &&
         $F same rt.tif enc.tif 2e-4 >/dev/null && ok "OCIO round trip" || fail "OCIO round trip"
     expect_exit 0 env OCIO="$CFG" "$EAWDENOISE" enc.tif --colorspace sRGB -o env.tif &&
         $F same env.tif got.tif 0 >/dev/null && ok "\$OCIO is the default config" || fail "\$OCIO not used"
@@ -38,22 +38,24 @@ else
     echo "no Blender config or ocioconvert: OCIO part skipped"
 fi
 
-# Built-in sRGB, no config: the IEC 61966-2-1 formula around a linear run.
+# Built-in sRGB, no config: the IEC 61966-2-1 formula around a linear run. Literal mode: its
+# weights are smooth in the input, so float32 rounding of the linearised input (ours against
+# numpy's) stays below 2e-6 here; auto mode's variance-scaled weights amplify it to about 2.2e-6.
 $PY -c "
 import sys; sys.path.insert(0, '$ROOT/tests/formats'); import fmt, numpy as np
 e = fmt.read_any('enc.tif').astype(np.float64)
 l = np.where(e <= 0.04045, e / 12.92, ((e + 0.055) / 1.055) ** 2.4)
 fmt.write_oiio('blin.exr', l.astype(np.float32))" &&
-    expect_exit 0 "$EAWDENOISE" blin.exr -o blin_out.exr &&
+    expect_exit 0 "$EAWDENOISE" --mode literal blin.exr -o blin_out.exr &&
     $PY -c "
 import sys; sys.path.insert(0, '$ROOT/tests/formats'); import fmt, numpy as np
 l = fmt.read_any('blin_out.exr').astype(np.float64)
 e = np.where(l <= 0.0031308, 12.92 * l, 1.055 * np.abs(l) ** (1 / 2.4) - 0.055)
 fmt.write_oiio('bwant.tif', e.astype(np.float32))" &&
-    expect_exit 0 "$EAWDENOISE" enc.tif --colorspace sRGB -o bgot.tif &&
+    expect_exit 0 "$EAWDENOISE" --mode literal enc.tif --colorspace sRGB -o bgot.tif &&
     $F same bgot.tif bwant.tif 2e-6 >/dev/null && ok "built-in sRGB = the IEC formula" ||
     fail "built-in sRGB"
-expect_exit 0 "$EAWDENOISE" enc.tif --colorspace sRGB --sigma-color 1e-20 -o brt.tif &&
+expect_exit 0 "$EAWDENOISE" enc.tif --colorspace sRGB --mode literal --sigma-color 1e-20 -o brt.tif &&
     $F same brt.tif enc.tif 1e-6 >/dev/null && ok "built-in round trip" || fail "built-in round trip"
 expect_exit 2 "$EAWDENOISE" enc.tif --colorspace ACEScg -o x.tif &&
     expect_msg "eawdenoise: enc.tif: colour space 'ACEScg' needs an OpenColorIO config; give --ocio CONFIG or set \$OCIO (without one only the built-in sRGB and linear exist)"

@@ -5,22 +5,22 @@ F="$PY $ROOT/tests/formats/fmt.py"
 $F make s || { echo "cannot make inputs"; exit 1; }
 
 # A tiny colour sigma makes the filter the identity (to rounding): what the reader decoded.
-expect_exit 0 "$EAWDENOISE" s_c.pfm --sigma-color 1e-20 -o id_le.exr &&
+expect_exit 0 "$EAWDENOISE" s_c.pfm --mode literal --sigma-color 1e-20 -o id_le.exr &&
     $F is id_le.exr c >/dev/null && ok "little-endian PFM read top row first" ||
     fail "little-endian PFM decoded wrongly"
-expect_exit 0 "$EAWDENOISE" s_c_be.pfm --sigma-color 1e-20 -o id_be.exr &&
+expect_exit 0 "$EAWDENOISE" s_c_be.pfm --mode literal --sigma-color 1e-20 -o id_be.exr &&
     $F is id_be.exr c >/dev/null && ok "big-endian PFM (scale +1.0)" || fail "big-endian PFM"
-expect_exit 0 "$EAWDENOISE" s_grey.pfm --sigma-color 1e-20 -o id_grey.pfm &&
+expect_exit 0 "$EAWDENOISE" s_grey.pfm --mode literal --sigma-color 1e-20 -o id_grey.pfm &&
     $F is id_grey.pfm grey >/dev/null && ok "grey Pf copied to R, G, B" || fail "grey PFM"
 # Our writer, parsed by an independent reader: header bytes, size, rows bottom up.
 [ "$($F pfmheader id_grey.pfm)" = "b'PF' b'48 32' b'-1.0'" ] && ok "PFM header PF / 48 32 / -1.0" ||
     fail "PFM header: $($F pfmheader id_grey.pfm)"
-expect_exit 0 "$EAWDENOISE" s_c.exr --sigma-color 1e-20 -o id_w.pfm &&
+expect_exit 0 "$EAWDENOISE" s_c.exr --mode literal --sigma-color 1e-20 -o id_w.pfm &&
     $F is id_w.pfm c >/dev/null && ok "PFM written bottom row first, little-endian" ||
     fail "PFM writer layout"
 
 # The round trip the issue asks for: PFM inputs and EXR inputs, same options, same pixels.
-for o in "" "--levels 3 --sigma-color 0.5" "--sigma-normal 0.3 --sigma-color 2"; do
+for o in "" "--mode literal --levels 3 --sigma-color 0.5" "--mode literal --sigma-normal 0.3 --sigma-color 2"; do
     expect_exit 0 "$EAWDENOISE" s_c.pfm --albedo-file s_a.pfm --normal-file s_n.pfm $o -o p.pfm &&
     expect_exit 0 "$EAWDENOISE" s_c.exr --albedo-file s_a.exr --normal-file s_n.exr $o -o e.exr &&
     expect_exit 0 "$EAWDENOISE" s_c.tif --albedo-file s_a.tif --normal-file s_n.tif $o -o t.tif &&
@@ -36,7 +36,7 @@ expect_exit 0 "$EAWDENOISE" s_c.exr --normal-file s_n.exr -o e2.pfm &&
     expect_exit 0 "$EAWDENOISE" s_c.exr --normal-file s_n.exr -o e2.exr &&
     $F same e2.pfm e2.exr 0 >/dev/null && ok "EXR in, PFM out = EXR out" || fail "PFM output differs"
 # HDR (RGBE) inputs: the same as an EXR holding what the RGBE file decodes to.
-expect_exit 0 "$EAWDENOISE" s_c.exr --sigma-color 1e-20 -o q.hdr &&
+expect_exit 0 "$EAWDENOISE" s_c.exr --mode literal --sigma-color 1e-20 -o q.hdr &&
     $PY -c "
 import sys; sys.path.insert(0, '$ROOT/tests/formats'); import fmt
 a, _ = fmt.read_oiio('q.hdr'); fmt.write_oiio('q.exr', a)" &&

@@ -15,7 +15,7 @@ mkseq() {
     _i=1
     while [ $_i -le "$_n" ]; do
         "$EAWDENOISE" "$ROOT/tests/data/blender34_4spp.exr" -o "$_d/in_$(printf %04d $_i).exr" \
-            --levels $(( (_i - 1) % 6 + 1 )) --sigma-color $_i -q || return 1
+            --levels $(( (_i - 1) % 6 + 1 )) --mode literal --sigma-color $_i -q || return 1
         _i=$((_i + 1))
     done
 }

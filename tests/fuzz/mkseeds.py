@@ -68,7 +68,7 @@ o.close()
 
 args = [
     ["in.exr", "-o", "out.exr"],
-    ["in.exr", "-o", "out.exr", "-l", "3", "--sigma-color", "0.5", "--sigma-normal", "inf",
+    ["in.exr", "-o", "out.exr", "-l", "3", "--mode", "literal", "--sigma-color", "0.5", "--sigma-normal", "inf",
      "--sigma-position=2", "--isa", "avx2", "-j", "2", "--half", "--compression", "piz"],
     ["--list", "in.exr", "--layer", "ViewLayer", "--color", "Combined", "--normal", "Normal"],
     ["in.exr", "-o", "o.exr", "--normal-file", "n.exr", "--position-file", "p.exr",

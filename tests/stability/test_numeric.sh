@@ -52,7 +52,7 @@ for opt in --sigma-color --sigma-normal --sigma-position; do
     [ -e s0.exr ] && fail "$opt 0 left an output"
 done
 for isa in $ISAS; do
-    "$EAWDENOISE" plain.exr -o inf_$isa.exr --isa $isa -l 4 --sigma-color inf \
+    "$EAWDENOISE" plain.exr -o inf_$isa.exr --isa $isa -l 4 --mode literal --sigma-color inf \
         --sigma-normal inf --sigma-position inf 2>/dev/null || continue
     queue "sigma-inf-$isa-is-plain-atrous" plain plain.exr inf_$isa.exr 4
 done
@@ -61,7 +61,7 @@ done
 expect_exit 0 "$EAWDENOISE" one.exr -o one_o.exr -l 30
 queue 1x1-30-levels-unchanged same one.exr one_o.exr
 for f in row col; do
-    expect_exit 0 "$EAWDENOISE" $f.exr -o ${f}_o.exr -l 6 --sigma-color inf
+    expect_exit 0 "$EAWDENOISE" $f.exr -o ${f}_o.exr -l 6 --mode literal --sigma-color inf
     queue "$f-is-plain-atrous" plain $f.exr ${f}_o.exr 6
 done
 
