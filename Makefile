@@ -79,7 +79,7 @@ $(BUILD)/obj/trace/%.o: testdata-gen/%.c $(wildcard testdata-gen/*.h) $(wildcard
 $(BUILD)/obj $(BUILD)/obj/trace: | deps-check
 	mkdir -p $@
 
-$(LIBA): $(LIB_OBJ) $(CXX_OBJ)
+$(LIBA): $(LIB_OBJ) $(filter-out $(MOD_OBJ),$(CXX_OBJ))
 	rm -f $@
 	ar rcs $@ $^
 
@@ -88,17 +88,17 @@ $(LIBSO): $(LIB_OBJ) $(CXX_OBJ)
 	$(CXX) -shared -Wl,-soname,$(SONAME) -o $@ $^ $(LDLIBS_BASE) $(LDLIBS_CXX) $(LDFLAGS)
 
 $(BUILD)/eawdenoise: $(BUILD)/obj/eawdenoise.o $(LIBA)
-	$(CXX) -o $@ $^ $(LDLIBS_BASE) $(LDLIBS_CXX) $(LDFLAGS)
+	$(CXX) -o $@ $^ $(LDLIBS_PROG) $(LDFLAGS)
 
 $(BUILD)/eawdiff: $(BUILD)/obj/eawdiff.o $(LIBA)
-	$(CXX) -o $@ $^ $(LDLIBS_BASE) $(LDLIBS_CXX) $(LDFLAGS)
+	$(CXX) -o $@ $^ $(LDLIBS_PROG) $(LDFLAGS)
 
 $(BUILD)/eawtrace: $(TRACE_OBJ) $(LIBA)
 	$(CXX) -o $@ $^ -lembree3 $(LDLIBS_BASE) $(LDLIBS_CXX) $(LDFLAGS)
 
 # The suite: tests/run builds each unit test against libeaw and runs every script.
 test: deps-test-check all
-	BUILD=$(BUILD) CC="$(CC)" CFLAGS_T="$(CFLAGS_BASE)" LDLIBS_T="$(LDLIBS_BASE) $(LDLIBS_CXX)" \
+	BUILD=$(BUILD) CC="$(CC)" CFLAGS_T="$(CFLAGS_BASE)" LDLIBS_T="$(abspath $(MOD_OBJ) $(LIBA)) $(LDLIBS_BASE) $(LDLIBS_CXX)" \
 	    sh tests/run
 
 demo: all

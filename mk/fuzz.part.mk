@@ -56,7 +56,10 @@ $(FUZZ_BUILD)/libeaw-fuzz.a: $(FUZZ_OBJ)
 $(FUZZ_BUILD)/obj/fuzz_%.o: tests/fuzz/fuzz_%.c $(wildcard src/*.h) src/eawdenoise.c | $(FUZZ_BUILD)/obj
 	$(FUZZ_CC) $(FUZZ_CFLAGS) -Wno-unused-function -c $< -o $@
 
-$(FUZZ_BUILD)/fuzz_%: $(FUZZ_BUILD)/obj/fuzz_%.o $(FUZZ_BUILD)/libeaw-fuzz.a
+# The OpenImageIO/OpenColorIO objects are linked as objects: the archive's weak wrappers
+# (oiio_module.c) would otherwise be picked and look for eaw-oiio.so.
+FUZZ_MOD_OBJ = $(FUZZ_BUILD)/obj/oiio_io.o $(FUZZ_BUILD)/obj/preview.o $(FUZZ_BUILD)/obj/colorspace.o
+$(FUZZ_BUILD)/fuzz_%: $(FUZZ_BUILD)/obj/fuzz_%.o $(FUZZ_MOD_OBJ) $(FUZZ_BUILD)/libeaw-fuzz.a
 	$(FUZZ_CXX) $(FUZZ_SAN) -fsanitize=fuzzer -o $@ $^ $(FUZZ_LIBS)
 
 # One target at a time (the machine is shared); OMP_NUM_THREADS=1 keeps each to one core. An

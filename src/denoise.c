@@ -274,6 +274,7 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
     }
     if (o->list_out) {
         eaw_aov_print(o->list_out, in, &st->map);
+        eaw_passes_list(o->list_out, in, st->map.layer);
         for (int k = 1; k < EAW_AOV_COUNT; k++)
             if (files[k])
                 fprintf(o->list_out, "  %s from %s\n", eaw_aov_kind_name((eaw_aov_kind)k),
@@ -299,7 +300,8 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
             int n = 0;
             for (int k = 0; k < EAW_AOV_COUNT; k++) {
                 const eaw_aov_ref *ref = &st->map.aov[k];
-                if (files[k] || ref->part != p) continue;
+                /* files[0] is this input itself: only k > 0 may come from a file of its own */
+                if ((k && files[k]) || ref->part != p) continue;
                 if (o->params.mode == EAW_MODE_LITERAL &&
                     (k == EAW_AOV_DEPTH || k == EAW_AOV_VARIANCE))
                     continue;

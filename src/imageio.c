@@ -146,19 +146,6 @@ eaw_result eaw_image_open(const char *path, size_t max_bytes, eaw_exr **out, eaw
     return r;
 }
 
-eaw_result eaw_image_tmp_path(const char *path, char *tmp, size_t len)
-{
-    static unsigned long counter;
-    const char *slash = strrchr(path, '/');
-    size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
-    const char *base = slash ? slash + 1 : path;
-    unsigned long n = __atomic_fetch_add(&counter, 1, __ATOMIC_RELAXED);
-    /* 1000000 + n keeps the names apart from exrio.c's own counter for the same target. */
-    int k = snprintf(tmp, len, "%.*s.%s.eawtmp-%ld-%lu", (int)dirlen, path, base, (long)getpid(),
-                     1000000ul + n);
-    return k > 0 && (size_t)k < len ? EAW_OK : EAW_ERR_ARG;
-}
-
 eaw_result eaw_image_write(const char *path, const eaw_image_out *img, char *err, size_t errlen)
 {
     eaw_image_format fmt = eaw_image_format_of(path);

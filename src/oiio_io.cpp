@@ -12,6 +12,9 @@
 #include <unistd.h>
 #include <vector>
 
+// What oiio_module.c checks before it uses this module (eaw-oiio.so) loaded at run time.
+extern "C" const char eaw_oiio_module_version[] = EAW_VERSION_STRING;
+
 static void set_err(char *err, size_t len, const std::string &s)
 {
     if (err && len) std::snprintf(err, len, "%s", s.c_str());

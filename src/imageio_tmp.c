@@ -1,0 +1,23 @@
+/* imageio_tmp.c: the temporary names of atomic writes outside exrio.c (PFM, OpenImageIO). */
+/* Its own file because the OpenImageIO module (eaw-oiio.so) links it too, and nothing else of
+ * imageio.c. The module's copy has its own counter: the names of the program's PFM writes and of
+ * the module's writes can repeat only for one target written twice at once, which the callers
+ * never do (one output per path per run). */
+#include "imageio.h"
+
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+eaw_result eaw_image_tmp_path(const char *path, char *tmp, size_t len)
+{
+    static unsigned long counter;
+    const char *slash = strrchr(path, '/');
+    size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
+    const char *base = slash ? slash + 1 : path;
+    unsigned long n = __atomic_fetch_add(&counter, 1, __ATOMIC_RELAXED);
+    /* 1000000 + n keeps the names apart from exrio.c's own counter for the same target. */
+    int k = snprintf(tmp, len, "%.*s.%s.eawtmp-%ld-%lu", (int)dirlen, path, base, (long)getpid(),
+                     1000000ul + n);
+    return k > 0 && (size_t)k < len ? EAW_OK : EAW_ERR_ARG;
+}
