@@ -68,12 +68,6 @@ static void *alloc_planes(size_t bytes)
     return m;
 }
 
-/* The demodulation factor of channel c at pixel i (1 for background or without albedo). */
-static inline float demod(const float *const *alb, const unsigned char *bg, int c, size_t i)
-{
-    return alb && !bg[i] ? eaw_demod_factor(alb[c][i]) : 1.0f;
-}
-
 /* isfinite() without a branch (the pixel loops vectorise). */
 static inline int finite_f(float x)
 {
@@ -235,9 +229,8 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     float *ia[3] = {mem, mem + n, mem + 2 * n}, *ib[3] = {mem + 3 * n, mem + 4 * n, mem + 5 * n};
     float *va = mem + 6 * n, *vb = mem + 7 * n, *valid = mem + 8 * n, *den = mem + 9 * n;
     float *ipfoot = mem + 10 * n, *alpha = mem + 11 * n, *beta = mem + 12 * n;
-    /* The luminance is needed by the estimators (before level 0 writes ib) and by levels_auto;
-     * the noise-free test's blur goes to vb before level 0 writes it. */
-    float *lum = params->levels_auto ? mem + 13 * n : ib[1], *gv = vb;
+    /* The luminance is needed by the estimators (before level 0 writes ib) and by levels_auto. */
+    float *lum = params->levels_auto ? mem + 13 * n : ib[1];
     unsigned char *fixed = bytes, *bg = bytes + n, *done = bytes + 2 * n, *active = bytes + 3 * n;
 
     /* Which terms run: an absent or (with skips) constant AOV is not evaluated. */
@@ -260,12 +253,16 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     if (alb && skip && constant_planes(alb, 3, bg, n)) alb = NULL, terms_skipped |= 4;
 
     /* Per pixel: fixed (background, guide not finite, black texel), valid (= ok: filtered and
-     * a neighbour), the demodulation factor and the demodulated colour. Rows without an AOV
-     * read a row of zeros (or ones) instead, so the inner loop has no branches. */
-    long long nbg = 0, nbadg = 0, lcount = 0;
+     * a neighbour), the demodulation factor and the demodulated colour; in the same sweep the
+     * variance AOV scaled by the demodulation (to va), whether it has any positive sample, and
+     * the report's count of non-finite colour samples. Rows without an AOV read a row of zeros
+     * (or ones) instead, so the inner loop has no branches. */
+    const float *fv = frame->variance;
+    long long nbg = 0, nbadg = 0, lcount = 0, nonfinite = 0;
     double lsum = 0;
-    int nomem = 0;
-#pragma omp parallel num_threads(threads) reduction(+ : nbg, lsum, lcount, nbadg) reduction(| : nomem)
+    int nomem = 0, vany = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : nbg, lsum, lcount, nbadg, nonfinite)      \
+    reduction(| : nomem, vany)
     {
         float *zrow = calloc((size_t)w, sizeof *zrow), *orow = malloc((size_t)w * sizeof *orow);
         nomem = !zrow || !orow;
@@ -319,20 +316,38 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
                 lr[x] = l;
                 bad[x] = (unsigned char)(gf == 0);
             }
-            /* The sums apart: reductions in the loop above stop it vectorising. */
-            int rbg = 0, rbad = 0, rcount = 0;
+            /* Var(l / lf) = Var(l) / lf^2, lf the luminance of the demodulation factors. */
+            const float *fvr = fv ? fv + o : zrow;
+            if (fv) {
+                float *var = va + o;
+#pragma omp simd
+                for (int x = 0; x < w; x++) {
+                    int b = bgr[x];
+                    float a0 = b ? 1.0f : eaw_demod_factor(a0r[x]);
+                    float a1 = b ? 1.0f : eaw_demod_factor(a1r[x]);
+                    float a2 = b ? 1.0f : eaw_demod_factor(a2r[x]);
+                    float lf = eaw_luma(a0, a1, a2), v = fvr[x];
+                    var[x] = vr[x] > 0 && finite_f(v) && v > 0 ? v / (lf * lf) : 0.0f;
+                }
+            }
+            /* The sums apart: reductions in the loops above stop them vectorising. */
+            int rbg = 0, rbad = 0, rcount = 0, rnf = 0, rany = 0;
             float rsum = 0;
             for (int x = 0; x < w; x++) {
                 rbg += bgr[x];
                 rbad += bad[x];
                 rcount += vr[x] > 0;
                 rsum += vr[x] > 0 ? fabsf(lr[x]) : 0.0f;
+                rnf += !finite_f(c0r[x]) + !finite_f(c1r[x]) + !finite_f(c2r[x]);
+                rany |= vr[x] > 0 && fvr[x] > 0 && finite_f(fvr[x]);
             }
             memset(dn, 0, (size_t)w);
             nbg += rbg;
             nbadg += rbad;
             lsum += rsum;
             lcount += rcount;
+            nonfinite += rnf;
+            vany |= rany;
         }
         free(zrow);
         free(orow);
@@ -370,24 +385,10 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     }
 
     /* Variance of the demodulated luminance. */
-    int vsrc = 0;
-    if (frame->variance) {
-        int any = 0;
-        for (size_t i = 0; i < n && !any; i++)
-            any = valid[i] && frame->variance[i] > 0 && isfinite(frame->variance[i]);
-        if (any) vsrc = 1;
-    }
+    int vsrc = vany ? 1 : 0;
     float ffoot = 0;
     if (pos) ffoot = eaw_auto_footprint(pos, valid, w, h, threads, ipfoot);
-    if (vsrc == 1) {
-        const float *fv = frame->variance;
-#pragma omp parallel for simd num_threads(threads) schedule(static)
-        for (size_t i = 0; i < n; i++) {
-            float v = fv[i];
-            float lf = eaw_luma(demod(alb, bg, 0, i), demod(alb, bg, 1, i), demod(alb, bg, 2, i));
-            va[i] = valid[i] > 0 && finite_f(v) && v > 0 ? v / (lf * lf) : 0.0f;
-        }
-    } else {
+    if (vsrc != 1) {
         int est = params->variance_estimator ? params->variance_estimator : 1;
         vsrc = est == 1 ? 2 : 3;
         if (est == 1)
@@ -417,24 +418,47 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
      * next to a noisy surface it would be accepted by that surface's wide luminance tolerance
      * and bleed. The skip is in not computing it (tile skip below). Then the kernel's invariant:
      * no variance where ok is 0 (so g3x3 needs only den). Pixels to repair (colour not finite,
-     * guides finite) are the ones neither ok nor fixed. */
+     * guides finite) are the ones neither ok nor fixed. In the same sweep: β (below). The
+     * 3x3 blur of va is taken row by row as the sweep needs it; the sweep's writes to va leave
+     * its values as they were where the blur is taken (vsrc 1: va is already 0, and >= 0, where
+     * ok is 0 or its blur is 0), so no row's blur sees another row's update.
+     * β = sqrt(log2 e) / (k_p f), the position scale of auto_kernel.h. */
+    const float sl = params->sigma_luminance > 0 ? params->sigma_luminance : EAW_AUTO_SIGMA_L;
+    const float sn = params->auto_sigma_normal > 0 ? params->auto_sigma_normal : EAW_AUTO_SIGMA_N;
+    const float kp = params->position_scale > 0 ? params->position_scale : EAW_AUTO_POS_SCALE;
+    const float log2e = 1.44269504f;
+    const float bs = sqrtf(log2e) / kp;
     long long nfree = 0, nrep = 0;
-    if (vsrc == 1 && eaw_auto_blur3(va, w, h, threads, gv) < 0) nomem = 1;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : nfree, nrep)
-    for (int y = 0; y < h; y++) {
-        const size_t o = (size_t)y * w;
-        for (int x = 0; x < w; x++) {
-            size_t i = o + (size_t)x;
-            if (vsrc == 1 && valid[i] > 0 && gv[i] == 0) valid[i] = 0, fixed[i] = 1, nfree++;
-            if (!(valid[i] > 0)) va[i] = 0;
-            nrep += !(valid[i] > 0) && !fixed[i];
+#pragma omp parallel num_threads(threads) reduction(+ : nfree, nrep) reduction(| : nomem)
+    {
+        float *g = vsrc == 1 ? malloc((size_t)(2 * w + 2) * sizeof *g) : NULL;
+        nomem = vsrc == 1 && !g;
+#pragma omp for schedule(static)
+        for (int y = 0; y < h; y++) {
+            const size_t o = (size_t)y * w;
+            if (g) eaw_auto_blur3_row(va, w, h, y, g + w, g);
+            float *vr = valid + o, *var = va + o;
+            unsigned char *fxr = fixed + o;
+            for (int x = 0; x < w; x++) {
+                if (g && vr[x] > 0 && g[x] == 0) vr[x] = 0, fxr[x] = 1, nfree++;
+                if (!(vr[x] > 0) && var[x] != 0) var[x] = 0;
+                nrep += !(vr[x] > 0) && !fxr[x];
+            }
+            for (int t = 0; t < ntile; t++) {
+                unsigned char a = 0;
+                for (int x = t * EAW_AUTO_TILE; x < (t + 1) * EAW_AUTO_TILE && x < w && !a; x++)
+                    a = !fxr[x];
+                active[(size_t)y * ntile + t] = a;
+            }
+            if (pos) {
+                const float *ip = ipfoot + o;
+                float *br = beta + o;
+#pragma omp simd
+                for (int x = 0; x < w; x++)
+                    br[x] = bs * sqrtf(ip[x]);
+            }
         }
-        for (int t = 0; t < ntile; t++) {
-            unsigned char a = 0;
-            for (int x = t * EAW_AUTO_TILE; x < (t + 1) * EAW_AUTO_TILE && x < w && !a; x++)
-                a = !fixed[o + (size_t)x];
-            active[(size_t)y * ntile + t] = a;
-        }
+        free(g);
     }
     size_t *repidx = malloc((nrep ? (size_t)nrep : 1) * sizeof *repidx);
     if (!repidx || nomem || eaw_auto_blur3(valid, w, h, threads, den) < 0) {
@@ -451,19 +475,9 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
             if (!(valid[i] > 0) && !fixed[i]) repidx[nrep++] = i;
     }
 
-    const float sl = params->sigma_luminance > 0 ? params->sigma_luminance : EAW_AUTO_SIGMA_L;
-    const float sn = params->auto_sigma_normal > 0 ? params->auto_sigma_normal : EAW_AUTO_SIGMA_N;
-    const float kp = params->position_scale > 0 ? params->position_scale : EAW_AUTO_POS_SCALE;
     /* ε keeps the denominator positive where the variance is 0, relative to the image's level
      * so that the weight does not depend on the units of the colour. */
     const float eps = (float)(1e-6 * (lcount ? lsum / lcount : 1.0) + 1e-30);
-    const float log2e = 1.44269504f;
-    if (pos) {
-        const float bs = sqrtf(log2e) / kp;
-#pragma omp parallel for num_threads(threads) schedule(static)
-        for (size_t i = 0; i < n; i++)
-            beta[i] = bs * sqrtf(ipfoot[i]);
-    }
 
     eaw_auto_level L;
     memset(&L, 0, sizeof L);
@@ -563,7 +577,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
             const float *col = frame->color[c] + o, *ir = ia[c] + o;
             const float *em = emi ? emi[c] + o : NULL;
             const unsigned char *bgr = bg + o;
-            float *fr = gv + o; /* free now: the factors of this row and channel */
+            float *fr = vb + o; /* free now: the factors of this row and channel */
             for (int x = 0; x < w; x++)
                 fr[x] = alb && !bgr[x] ? eaw_demod_factor(alb[c][o + (size_t)x]) : 1.0f;
             const float *vr = valid + o;
@@ -585,11 +599,6 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     double t1 = now_s();
 
     if (report) {
-        long long nonfinite = 0;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : nonfinite)
-        for (size_t i = 0; i < n; i++)
-            for (int c = 0; c < 3; c++)
-                nonfinite += !isfinite(frame->color[c][i]);
         report->isa_used = isa_used;
         report->levels_run = run;
         report->nonfinite_in = nonfinite;

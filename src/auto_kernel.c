@@ -24,3 +24,8 @@ int eaw_auto_blur3(const float *src, int w, int h, int threads, float *dst)
     }
     return nomem ? -1 : 0;
 }
+
+void eaw_auto_blur3_row(const float *src, int w, int h, int y, float *v, float *dst)
+{
+    ak_blur_row(src, w, h, y, v, dst);
+}

@@ -68,6 +68,9 @@ int eaw_auto_alpha_avx512(const float *var, const float *den, const float *ok, i
 
 /* dst = g3x3(src) as above, unnormalised (auto_kernel.c); -1 when out of memory. */
 int eaw_auto_blur3(const float *src, int w, int h, int threads, float *dst);
+/* Row y of the same into dst[0..w), through the caller's buffer v of w + 2 floats (for passes
+ * that use the blur of a row at once instead of storing a plane). */
+void eaw_auto_blur3_row(const float *src, int w, int h, int y, float *v, float *dst);
 
 #ifdef EAW_AUTO_KERNEL_IMPL
 /*
