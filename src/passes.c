@@ -389,3 +389,28 @@ void eaw_passes_print(FILE *out, const eaw_passes_report *rep)
         fputc('\n', out);
     }
 }
+
+void eaw_passes_list(FILE *out, const eaw_exr *f, const char *layer)
+{
+    eaw_aov_ref ref;
+    int n = 0;
+    fprintf(out, "  %-9s ", "passes");
+    for (int k = 0; k < EAW_LIGHT_COUNT; k++)
+        if (eaw_aov_find_rgb(f, layer, light_names[k], &ref))
+            fprintf(out, "%s%s", n++ ? ", " : "", light_names[k][0]);
+    if (!n) {
+        fputs("(no light passes: --passes needs DiffDir ... TransInd)\n", out);
+        return;
+    }
+    int missing = 0;
+    fputs("; ", out);
+    for (int g = 0, m = 0; g < EAW_LIGHT_GROUPS; g++) {
+        int used = eaw_aov_find_rgb(f, layer, light_names[2 * g], &ref) ||
+                   eaw_aov_find_rgb(f, layer, light_names[2 * g + 1], &ref);
+        if (!used) continue;
+        int have = eaw_aov_find_rgb(f, layer, col_names[g], &ref);
+        missing += !have;
+        fprintf(out, "%s%s%s", m++ ? ", " : "", col_names[g][0], have ? "" : " (absent)");
+    }
+    fputs(missing ? "  [--passes would fail: a Col is absent]\n" : "  [for --passes]\n", out);
+}

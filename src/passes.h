@@ -105,6 +105,9 @@ void eaw_passes_free(eaw_passes *ps);
 /* --json: `, "passes": {...}`; -v: one line per pass. */
 void eaw_passes_json(FILE *out, const eaw_passes_report *rep);
 void eaw_passes_print(FILE *out, const eaw_passes_report *rep);
+/* --list: the light passes of the layer and their Col passes, one line in the mapping's
+ * format, whether or not --passes was given. */
+void eaw_passes_list(FILE *out, const eaw_exr *f, const char *layer);
 
 #ifdef __cplusplus
 }

@@ -22,6 +22,7 @@ expect_msg "  albedo    ViewLayer.Denoising Albedo.R, ViewLayer.Denoising Albedo
 expect_msg "  depth     ViewLayer.Depth.Z"
 expect_msg "  alpha     ViewLayer.Combined.A"
 expect_msg "mapping (layer \"ViewLayer\"):"
+expect_msg "  passes    DiffDir, DiffInd, GlossDir, GlossInd; DiffCol, GlossCol  [for --passes]"
 [ -e "$D/blender34_4spp.exr.out" ] && fail "--list wrote something"
 
 # Overrides win: camera-space Denoising Normal instead of the world Normal.

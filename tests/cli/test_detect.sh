@@ -13,6 +13,7 @@ expect_msg "  albedo    ViewLayer.Diffuse Color.R, ViewLayer.Diffuse Color.G, Vi
 expect_msg "  depth     ViewLayer.Depth.Z"
 expect_msg "  alpha     ViewLayer.Combined.A"
 expect_msg "ViewLayer.Diffuse Indirect.R"
+expect_msg "  passes    DiffDir, DiffInd, GlossInd; DiffCol, GlossCol (absent)  [--passes would fail: a Col is absent]"
 expect_exit 0 "$EAWDENOISE" --mode literal blender4.exr -o b4.exr
 $PY "$ROOT/tests/cli/check_output.py" blender4.exr b4.exr "ViewLayer.Combined." || fail "blender4 output"
 
@@ -37,6 +38,7 @@ expect_msg "  position  position.X, position.Y, position.Z"
 expect_msg "  albedo    albedo.R, albedo.G, albedo.B"
 expect_msg "  depth     Z"
 expect_msg "  alpha     A"
+expect_msg "  passes    (no light passes: --passes needs DiffDir ... TransInd)"
 expect_exit 0 "$EAWDENOISE" --mode literal generic_lower.exr -o gl.exr
 $PY "$ROOT/tests/cli/check_output.py" generic_lower.exr gl.exr "" || fail "generic output"
 
