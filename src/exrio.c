@@ -343,6 +343,8 @@ typedef struct zip_state {
     void *coder;
     unsigned char *scratch;
     size_t cap;
+    size_t *ranges; /* of the unpacked chunk that channels with a decode_to_ptr occupy */
+    size_t rcap;    /* ranges has room for rcap ranges */
 } zip_state;
 
 static int grow(zip_state *z, size_t n)
@@ -355,8 +357,48 @@ static int grow(zip_state *z, size_t n)
     return 1;
 }
 
+/* The byte ranges of an unpacked chunk of n bytes that the channels to decode occupy: line by
+ * line, each channel's width * bytes in the part's channel order (the EXR chunk layout;
+ * subsampled parts are refused at open). -1: every byte is wanted (or the layout is not that
+ * simple), so undo all; -2: out of memory. */
+static int wanted_ranges(const exr_decode_pipeline_t *d, zip_state *z, size_t n)
+{
+    size_t line = 0;
+    int skip = 0, lines = d->chunk.height;
+    for (int c = 0; c < d->channel_count; c++) {
+        const exr_coding_channel_info_t *cc = &d->channels[c];
+        if (cc->height != lines || cc->width != d->chunk.width) return -1;
+        line += (size_t)cc->width * (size_t)cc->bytes_per_element;
+        skip |= cc->decode_to_ptr == NULL;
+    }
+    if (!skip || lines < 1 || line * (size_t)lines != n) return -1;
+    size_t need = (size_t)lines * (size_t)d->channel_count;
+    if (need > z->rcap) {
+        size_t *r = realloc(z->ranges, need * 2 * sizeof *r);
+        if (!r) return -2;
+        z->ranges = r;
+        z->rcap = need;
+    }
+    int k = 0;
+    size_t off = 0;
+    for (int y = 0; y < lines; y++)
+        for (int c = 0; c < d->channel_count; c++) {
+            size_t bytes = (size_t)d->channels[c].width * (size_t)d->channels[c].bytes_per_element;
+            if (d->channels[c].decode_to_ptr) {
+                if (k && z->ranges[2 * k - 1] == off)
+                    z->ranges[2 * k - 1] += bytes; /* adjacent: one range */
+                else
+                    z->ranges[2 * k] = off, z->ranges[2 * k + 1] = off + bytes, k++;
+            }
+            off += bytes;
+        }
+    return k;
+}
+
 /* decompress_fn of the decode pipeline for ZIP/ZIPS parts: exr_decoding_run has read the
- * chunk into packed_buffer and sized unpacked_buffer (or aliased it, for a chunk stored raw). */
+ * chunk into packed_buffer and sized unpacked_buffer (or aliased it, for a chunk stored raw).
+ * Inflating needs the whole stream; the predictor is undone only where a wanted channel lies
+ * (the unpacker skips channels without a decode_to_ptr). */
 static exr_result_t zip_decompress(exr_decode_pipeline_t *d)
 {
     zip_state *z = d->decoding_user_data;
@@ -367,7 +409,10 @@ static exr_result_t zip_decompress(exr_decode_pipeline_t *d)
         return EXR_ERR_SUCCESS;
     }
     if (!grow(z, n)) return EXR_ERR_OUT_OF_MEMORY;
-    return eaw_zip_undo(z->coder, d->packed_buffer, pk, d->unpacked_buffer, n, z->scratch) == EAW_OK
+    int nr = wanted_ranges(d, z, n);
+    if (nr == -2) return EXR_ERR_OUT_OF_MEMORY;
+    return eaw_zip_undo_ranges(z->coder, d->packed_buffer, pk, d->unpacked_buffer, n, z->scratch,
+                               nr >= 0 ? z->ranges : NULL, nr >= 0 ? nr : 0) == EAW_OK
                ? EXR_ERR_SUCCESS
                : EXR_ERR_CORRUPT_CHUNK;
 }
@@ -526,6 +571,7 @@ static eaw_result decode_part(reader *r, int pi, eaw_part *p, const unsigned cha
         free(scratchu);
         eaw_zip_decoder_free(z.coder);
         free(z.scratch);
+        free(z.ranges);
     }
     if (failed && res == EAW_OK) {
         set_err(err, errlen, "out of memory decoding");
@@ -561,8 +607,9 @@ static eaw_result decode_part_imf(eaw_exr *f, int pi, const unsigned char *want,
         part_bytes = (uint64_t)p->width * (uint64_t)p->height * bpp;
     }
     if (!eaw_exr_header_fits_file(((reader *)f->ctx)->st.fd, ((reader *)f->ctx)->st.size)) {
-        set_err(err, errlen, "corrupt header: an attribute runs past the end of the file, repeats, "
-                             "or does not have its type's size");
+        set_err(err, errlen,
+                "corrupt header: an attribute runs past the end of the file, repeats, "
+                "or does not have its type's size");
         res = EAW_ERR_FORMAT;
     } else if (tile_bytes > part_bytes && tile_bytes > (16u << 20)) {
         set_err(err, errlen,

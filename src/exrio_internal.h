@@ -43,6 +43,11 @@ void eaw_zip_encoder_free(void *e);
 size_t eaw_zip_bound(void *e, size_t n);
 eaw_result eaw_zip_undo(void *d, const void *in, size_t insz, void *out, size_t outsz,
                         unsigned char *scratch);
+/* eaw_zip_undo writing only the nranges byte ranges [ranges[2r], ranges[2r+1]) of out, in
+ * increasing order (they may share a byte pair); the other bytes of out are left as they are.
+ * ranges NULL: all of out. */
+eaw_result eaw_zip_undo_ranges(void *d, const void *in, size_t insz, void *out, size_t outsz,
+                               unsigned char *scratch, const size_t *ranges, int nranges);
 eaw_result eaw_zip_apply(void *e, const void *in, size_t n, void *out, size_t cap, size_t *outn,
                          unsigned char *scratch);
 

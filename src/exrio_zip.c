@@ -125,37 +125,33 @@ static inline __m128i last_byte(__m128i x)
 }
 #endif
 
-/* The ZIP scheme of OpenEXR (ImfZip.cpp; "OpenEXR file layout", ZIP compression): the chunk's
- * bytes are split into even and odd positions (two halves), delta-coded with a +128 bias, then
- * deflated into a zlib stream. Undone in one pass: t[i] = t[i-1] + d[i] - 128 with t[-1] = 128
- * (so t[0] = d[0]) runs over both halves at once, the second starting from the first half's
- * last value, which a byte sum of the first half gives; the halves are re-interleaved on the
- * way out. */
-eaw_result eaw_zip_undo(void *d, const void *in, size_t insz, void *out, size_t outsz,
-                        unsigned char *scratch)
+/* Sum of n bytes (the caller reduces it mod 256). */
+static size_t byte_sum(const unsigned char *p, size_t n)
 {
-    size_t got = 0;
-    if (lib.dec(d, in, insz, scratch, outsz, &got) != 0 || got != outsz) return EAW_ERR_FORMAT;
-    const unsigned char *t = scratch;
-    unsigned char *o = out;
-    size_t h = (outsz + 1) / 2, pairs = outsz / 2, i = 0;
-    unsigned sum = 0;
-    size_t j = 0;
+    size_t sum = 0, j = 0;
 #if defined(__SSE2__)
     __m128i acc = _mm_setzero_si128();
-    for (; j + 16 <= h; j += 16)
+    for (; j + 16 <= n; j += 16)
         acc = _mm_add_epi64(
-            acc, _mm_sad_epu8(_mm_loadu_si128((const __m128i *)(t + j)), _mm_setzero_si128()));
-    sum = (unsigned)(_mm_cvtsi128_si32(acc) + _mm_cvtsi128_si32(_mm_unpackhi_epi64(acc, acc)));
+            acc, _mm_sad_epu8(_mm_loadu_si128((const __m128i *)(p + j)), _mm_setzero_si128()));
+    sum = (size_t)_mm_cvtsi128_si64(acc) + (size_t)_mm_cvtsi128_si64(_mm_unpackhi_epi64(acc, acc));
 #endif
-    for (; j < h; j++)
-        sum += t[j];
-    unsigned char v1 = 128, v2 = (unsigned char)(128u + sum - 128u * (unsigned)h);
+    for (; j < n; j++)
+        sum += p[j];
+    return sum;
+}
+
+/* n pairs of output bytes o[2i] = running value of t1, o[2i+1] = of t2, from *v1, *v2 on. */
+static void undo_pairs(const unsigned char *t1, const unsigned char *t2, unsigned char *o, size_t n,
+                       unsigned char *v1p, unsigned char *v2p)
+{
+    unsigned char v1 = *v1p, v2 = *v2p;
+    size_t i = 0;
 #if defined(__SSE2__)
     __m128i c1 = _mm_set1_epi8((char)v1), c2 = _mm_set1_epi8((char)v2);
-    for (; i + 16 <= pairs; i += 16) {
-        __m128i a = undo16(_mm_loadu_si128((const __m128i *)(t + i)), c1);
-        __m128i b = undo16(_mm_loadu_si128((const __m128i *)(t + h + i)), c2);
+    for (; i + 16 <= n; i += 16) {
+        __m128i a = undo16(_mm_loadu_si128((const __m128i *)(t1 + i)), c1);
+        __m128i b = undo16(_mm_loadu_si128((const __m128i *)(t2 + i)), c2);
         _mm_storeu_si128((__m128i *)(o + 2 * i), _mm_unpacklo_epi8(a, b));
         _mm_storeu_si128((__m128i *)(o + 2 * i + 16), _mm_unpackhi_epi8(a, b));
         c1 = last_byte(a);
@@ -164,14 +160,61 @@ eaw_result eaw_zip_undo(void *d, const void *in, size_t insz, void *out, size_t 
     v1 = (unsigned char)_mm_cvtsi128_si32(c1);
     v2 = (unsigned char)_mm_cvtsi128_si32(c2);
 #endif
-    for (; i < pairs; i++) {
-        v1 = (unsigned char)(v1 + t[i] - 128);
-        v2 = (unsigned char)(v2 + t[h + i] - 128);
+    for (; i < n; i++) {
+        v1 = (unsigned char)(v1 + t1[i] - 128);
+        v2 = (unsigned char)(v2 + t2[i] - 128);
         o[2 * i] = v1;
         o[2 * i + 1] = v2;
     }
-    if (outsz & 1) o[outsz - 1] = (unsigned char)(v1 + t[pairs] - 128);
+    *v1p = v1;
+    *v2p = v2;
+}
+
+/* The ZIP scheme of OpenEXR (ImfZip.cpp; "OpenEXR file layout", ZIP compression): the chunk's
+ * bytes are split into even and odd positions (two halves), delta-coded with a +128 bias, then
+ * deflated into a zlib stream. Undone in one pass: t[i] = t[i-1] + d[i] - 128 with t[-1] = 128
+ * (so t[0] = d[0]) runs over both halves at once, the second starting from the first half's
+ * last value, which a byte sum of the first half gives; the halves are re-interleaved on the
+ * way out. Only the output ranges asked for are undone: the running values at a range's start
+ * are a byte sum (psadbw, several times faster than the running sum) of what lies before. */
+eaw_result eaw_zip_undo_ranges(void *d, const void *in, size_t insz, void *out, size_t outsz,
+                               unsigned char *scratch, const size_t *ranges, int nranges)
+{
+    size_t got = 0;
+    if (lib.dec(d, in, insz, scratch, outsz, &got) != 0 || got != outsz) return EAW_ERR_FORMAT;
+    const unsigned char *t = scratch;
+    unsigned char *o = out;
+    size_t h = (outsz + 1) / 2, pairs = outsz / 2;
+    unsigned char v1 = 128, v2 = (unsigned char)(128u + byte_sum(t, h) - 128u * h);
+    size_t pos = 0; /* pairs before pos are accounted for in v1, v2 */
+    size_t whole[2] = {0, outsz};
+    if (!ranges) ranges = whole, nranges = 1;
+    for (int r = 0; r < nranges; r++) {
+        size_t i0 = ranges[2 * r] / 2, i1 = (ranges[2 * r + 1] + 1) / 2;
+        if (i1 > pairs) i1 = pairs;
+        if (i0 < pos) i0 = pos; /* ranges sharing a pair */
+        if (i0 > pos) {
+            v1 = (unsigned char)(v1 + byte_sum(t + pos, i0 - pos) - 128u * (i0 - pos));
+            v2 = (unsigned char)(v2 + byte_sum(t + h + pos, i0 - pos) - 128u * (i0 - pos));
+            pos = i0;
+        }
+        if (i1 > i0) {
+            undo_pairs(t + i0, t + h + i0, o + 2 * i0, i1 - i0, &v1, &v2);
+            pos = i1;
+        }
+    }
+    /* An odd size ends with a byte of the first half alone. */
+    if ((outsz & 1) && nranges && ranges[2 * nranges - 1] >= outsz) {
+        v1 = (unsigned char)(v1 + byte_sum(t + pos, pairs - pos) - 128u * (pairs - pos));
+        o[outsz - 1] = (unsigned char)(v1 + t[pairs] - 128);
+    }
     return EAW_OK;
+}
+
+eaw_result eaw_zip_undo(void *d, const void *in, size_t insz, void *out, size_t outsz,
+                        unsigned char *scratch)
+{
+    return eaw_zip_undo_ranges(d, in, insz, out, outsz, scratch, NULL, 0);
 }
 
 /* The inverse of eaw_zip_undo, then deflate: even/odd split and delta code in one pass. */

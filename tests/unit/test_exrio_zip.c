@@ -98,6 +98,71 @@ static void cross(int w, int h, int comp, int noisy, int level)
     eaw_part_free(&p);
 }
 
+/* Parts of more than 4 channels decode only the channels asked for, and exrio undoes the zip
+ * predictor only where those lie: every subset of 6 channels of mixed types, read with
+ * libdeflate from a file OpenEXRCore's zlib wrote, equals what was written. Widths make odd
+ * line sizes in half channels, and chunks of smooth and random data (stored raw) occur. */
+static void test_subsets(void)
+{
+    static const int sizes[][2] = {{1, 3}, {33, 20}, {130, 37}};
+    static const char *const names[6] = {"A", "B", "G", "R", "Z", "id"};
+    static const eaw_pixel_type types[6] = {EAW_PIXEL_HALF,  EAW_PIXEL_FLOAT, EAW_PIXEL_HALF,
+                                            EAW_PIXEL_FLOAT, EAW_PIXEL_FLOAT, EAW_PIXEL_UINT};
+    for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++)
+        for (int comp = C_ZIPS; comp <= C_ZIP; comp++) {
+            int w = sizes[s][0], h = sizes[s][1];
+            eaw_part p;
+            CHECK(eaw_part_init(&p, NULL, w, h, 6) == EAW_OK);
+            for (int c = 0; c < 6; c++)
+                CHECK(eaw_part_set_channel(&p, c, names[c], types[c]) == EAW_OK);
+            for (size_t i = 0; i < (size_t)w * h; i++) {
+                p.channels[0].data[i] = (float)(i % 13) * 0.25f; /* exact in half */
+                p.channels[1].data[i] = (float)i * 0.001f;
+                p.channels[2].data[i] = (float)(rnd() % 2048); /* integers < 2048: exact */
+                uint32_t b = rnd() & 0x7F7FFFFFu;              /* finite, random: incompressible */
+                memcpy(&p.channels[3].data[i], &b, 4);
+                p.channels[4].data[i] = i < (size_t)w * h / 2 ? 1.0f : -2.5f;
+                p.channels[5].udata[i] = rnd();
+            }
+            char err[256];
+            eaw_write_options o;
+            eaw_write_options_default(&o);
+            o.compression = comp;
+            eaw_exr_use_libdeflate(0);
+            CHECK(eaw_exr_write("s.exr", &p, 1, NULL, &o, NULL, 0, err, sizeof err) == EAW_OK);
+            eaw_exr_use_libdeflate(1);
+            for (int mask = 1; mask < 64; mask++) {
+                eaw_exr *f = NULL;
+                CHECK(eaw_exr_open("s.exr", 0, &f, err, sizeof err) == EAW_OK);
+                if (!f) continue;
+                const char *want[6];
+                int n = 0;
+                for (int c = 0; c < 6; c++)
+                    if (mask & (1 << c)) want[n++] = names[c];
+                CHECK(eaw_exr_load(f, 0, want, n, err, sizeof err) == EAW_OK);
+                for (int c = 0; c < 6; c++) {
+                    const eaw_channel *ch =
+                        &f->parts[0].channels[eaw_exr_find(&f->parts[0], names[c])];
+                    const void *got = ch->data ? (const void *)ch->data : (const void *)ch->udata;
+                    const void *ref = p.channels[c].data ? (const void *)p.channels[c].data
+                                                         : (const void *)p.channels[c].udata;
+                    if (!(mask & (1 << c))) {
+                        CHECK(got == NULL);
+                        continue;
+                    }
+                    int same = got && memcmp(got, ref, (size_t)w * h * 4) == 0;
+                    if (!same)
+                        fprintf(stderr, "%dx%d comp %d mask %d: channel %s differs\n", w, h, comp,
+                                mask, names[c]);
+                    CHECK(same);
+                }
+                eaw_exr_close(f);
+            }
+            unlink("s.exr");
+            eaw_part_free(&p);
+        }
+}
+
 /* The transform's vector loops and their tails: every length 0..300 round-trips. */
 static void test_lengths(void)
 {
@@ -171,6 +236,7 @@ int main(void)
             for (int noisy = 0; noisy < 2; noisy++)
                 cross(sizes[s][0], sizes[s][1], comp, noisy, s % 2 ? 1 : 9);
     test_corrupt();
+    test_subsets();
     /* levels outside 1..9 are refused */
     eaw_part p;
     make_part(&p, 4, 4, 0);
