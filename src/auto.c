@@ -78,13 +78,20 @@ static inline int finite_f(float x)
     return (v.u & 0x7f800000u) != 0x7f800000u;
 }
 
-/* 1 when plane set pl[0..nc) takes one value over the pixels with mask[p] nonzero. */
-static int constant_planes(const float *const *pl, int nc, const unsigned char *skipmask, size_t n)
+/* Background in auto mode: flagged by frame->background, or alpha 0. */
+static inline int is_bg(const float *bgm, const float *alm, size_t i)
+{
+    return (bgm && bgm[i] != 0) || (alm && alm[i] == 0);
+}
+
+/* 1 when plane set pl[0..nc) takes one value over the pixels that are not background. */
+static int constant_planes(const float *const *pl, int nc, const float *bgm, const float *alm,
+                           size_t n)
 {
     for (int c = 0; c < nc; c++) {
         size_t first = n;
         for (size_t i = 0; i < n; i++)
-            if (!skipmask[i]) {
+            if (!is_bg(bgm, alm, i)) {
                 first = i;
                 break;
             }
@@ -92,7 +99,7 @@ static int constant_planes(const float *const *pl, int nc, const unsigned char *
         float v = pl[c][first];
         if (!isfinite(v)) return 0;
         for (size_t i = first + 1; i < n; i++)
-            if (!skipmask[i] && pl[c][i] != v) return 0;
+            if (!is_bg(bgm, alm, i) && pl[c][i] != v) return 0;
     }
     return 1;
 }
@@ -236,41 +243,38 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     /* Which terms run: an absent or (with skips) constant AOV is not evaluated. */
     /* Alpha 0 is handled as background: untouched, and nobody's neighbour. */
     const float *bgm = frame->background, *alm = frame->alpha;
-    long long nalpha0 = 0;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : nalpha0)
-    for (size_t i = 0; i < n; i++) {
-        int b = bgm && bgm[i] != 0, a0 = alm && alm[i] == 0;
-        bg[i] = b || a0;
-        nalpha0 += a0 && !b; /* reported apart from the background */
-    }
     int terms_skipped = 0;
     const float *const *nrm = frame->normal[0] ? frame->normal : NULL;
     const float *const *pos = frame->position[0] ? frame->position : NULL;
     const float *const *alb = frame->albedo[0] ? frame->albedo : NULL;
     const float *const *emi = frame->emission[0] ? frame->emission : NULL;
-    if (nrm && skip && constant_planes(nrm, 3, bg, n)) nrm = NULL, terms_skipped |= 1;
-    if (pos && skip && constant_planes(pos, 3, bg, n)) pos = NULL, terms_skipped |= 2;
-    if (alb && skip && constant_planes(alb, 3, bg, n)) alb = NULL, terms_skipped |= 4;
+    if (nrm && skip && constant_planes(nrm, 3, bgm, alm, n)) nrm = NULL, terms_skipped |= 1;
+    if (pos && skip && constant_planes(pos, 3, bgm, alm, n)) pos = NULL, terms_skipped |= 2;
+    if (alb && skip && constant_planes(alb, 3, bgm, alm, n)) alb = NULL, terms_skipped |= 4;
 
     /* Per pixel: fixed (background, guide not finite, black texel), valid (= ok: filtered and
      * a neighbour), the demodulation factor and the demodulated colour; in the same sweep the
      * variance AOV scaled by the demodulation (to va), whether it has any positive sample, and
      * the report's count of non-finite colour samples. Rows without an AOV read a row of zeros
-     * (or ones) instead, so the inner loop has no branches. */
+     * (or ones) instead, so the inner loop has no branches. The luminance plane is written
+     * only when it may be needed (levels_auto, or no variance AOV: the estimators). Alpha 0 is
+     * handled as background: untouched, and nobody's neighbour. */
     const float *fv = frame->variance;
-    long long nbg = 0, nbadg = 0, lcount = 0, nonfinite = 0;
+    const int need_lum = params->levels_auto || !fv;
+    long long nbg = 0, nbadg = 0, lcount = 0, nonfinite = 0, nalpha0 = 0;
     double lsum = 0;
     int nomem = 0, vany = 0;
-#pragma omp parallel num_threads(threads) reduction(+ : nbg, lsum, lcount, nbadg, nonfinite)      \
-    reduction(| : nomem, vany)
+#pragma omp parallel num_threads(threads)                                                          \
+    reduction(+ : nbg, lsum, lcount, nbadg, nonfinite, nalpha0) reduction(| : nomem, vany)
     {
         float *zrow = calloc((size_t)w, sizeof *zrow), *orow = malloc((size_t)w * sizeof *orow);
-        nomem = !zrow || !orow;
+        float *lrow = malloc((size_t)w * sizeof *lrow);
+        nomem = !zrow || !orow || !lrow;
         for (int x = 0; x < w && orow; x++)
             orow[x] = 1.0f;
 #pragma omp for schedule(static)
         for (int y = 0; y < h; y++) {
-            if (!zrow || !orow) continue;
+            if (nomem) continue;
             const size_t o = (size_t)y * w;
             /* Plain pointers, not arrays of them, or the loop does not vectorise. */
             const float *c0r = frame->color[0] + o, *c1r = frame->color[1] + o,
@@ -283,17 +287,18 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
                         *a2r = alb ? alb[2] + o : orow;
             const float *e0r = emi ? emi[0] + o : zrow, *e1r = emi ? emi[1] + o : zrow,
                         *e2r = emi ? emi[2] + o : zrow;
+            const float *bmr = bgm ? bgm + o : zrow, *amr = alm ? alm + o : orow;
             const int useb = alb != NULL;
-            const unsigned char *bgr = bg + o;
-            unsigned char *fxr = fixed + o, *dn = done + o, *bad = done + o;
-            float *vr = valid + o, *lr = lum + o;
+            unsigned char *bgr = bg + o, *fxr = fixed + o, *dn = done + o, *bad = done + o;
+            float *vr = valid + o, *lr = need_lum ? lum + o : lrow;
             float *i0 = ia[0] + o, *i1 = ia[1] + o, *i2 = ia[2] + o;
 #pragma omp simd
             for (int x = 0; x < w; x++) {
                 int gf = finite_f(n0r[x]) & finite_f(n1r[x]) & finite_f(n2r[x]) & finite_f(p0r[x]) &
                          finite_f(p1r[x]) & finite_f(p2r[x]);
                 int cf = finite_f(c0r[x]) & finite_f(c1r[x]) & finite_f(c2r[x]);
-                int b = bgr[x];
+                int b = (bmr[x] != 0) | (amr[x] == 0);
+                bgr[x] = (unsigned char)b;
                 const float eps = EAW_AUTO_ALBEDO_EPS;
                 int black = !(a0r[x] >= eps) & !(a1r[x] >= eps) & !(a2r[x] >= eps);
                 int fx = b | !gf | (cf & black & useb);
@@ -331,7 +336,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
                 }
             }
             /* The sums apart: reductions in the loops above stop them vectorising. */
-            int rbg = 0, rbad = 0, rcount = 0, rnf = 0, rany = 0;
+            int rbg = 0, rbad = 0, rcount = 0, rnf = 0, rany = 0, ra0 = 0;
             float rsum = 0;
             for (int x = 0; x < w; x++) {
                 rbg += bgr[x];
@@ -340,6 +345,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
                 rsum += vr[x] > 0 ? fabsf(lr[x]) : 0.0f;
                 rnf += !finite_f(c0r[x]) + !finite_f(c1r[x]) + !finite_f(c2r[x]);
                 rany |= vr[x] > 0 && fvr[x] > 0 && finite_f(fvr[x]);
+                ra0 += amr[x] == 0 && !(bmr[x] != 0); /* reported apart from the background */
             }
             memset(dn, 0, (size_t)w);
             nbg += rbg;
@@ -348,9 +354,11 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
             lcount += rcount;
             nonfinite += rnf;
             vany |= rany;
+            nalpha0 += ra0;
         }
         free(zrow);
         free(orow);
+        free(lrow);
     }
     if (nomem) {
         free(mem);
@@ -386,6 +394,12 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
 
     /* Variance of the demodulated luminance. */
     int vsrc = vany ? 1 : 0;
+    if (!vsrc && !need_lum) {
+        /* A variance AOV without a positive sample: the estimators need the luminance. */
+#pragma omp parallel for simd num_threads(threads) schedule(static)
+        for (size_t i = 0; i < n; i++)
+            lum[i] = eaw_luma(ia[0][i], ia[1][i], ia[2][i]);
+    }
     float ffoot = 0;
     if (pos) ffoot = eaw_auto_footprint(pos, valid, w, h, threads, ipfoot);
     if (vsrc != 1) {
