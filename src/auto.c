@@ -475,7 +475,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         free(g);
     }
     size_t *repidx = malloc((nrep ? (size_t)nrep : 1) * sizeof *repidx);
-    if (!repidx || nomem || eaw_auto_blur3(valid, w, h, threads, den) < 0) {
+    if (!repidx || nomem) {
         free(repidx);
         free(gcopy);
         free(mem);
@@ -524,7 +524,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     int run = 0;
     eaw_result res = EAW_OK;
     for (int lv = 0; lv < params->levels; lv++) {
-        if (alphafn(va, den, valid, w, h, sl, eps, threads, alpha) < 0) {
+        if (alphafn(va, den, valid, lv == 0, w, h, sl, eps, threads, alpha) < 0) {
             res = EAW_ERR_NOMEM;
             break;
         }

@@ -54,22 +54,22 @@ long long eaw_auto_row_avx512(const eaw_auto_level *L, int y, eaw_ring *ring);
 void eaw_auto_level_reference(const eaw_auto_level *L, int threads);
 
 /* Per level, before the rows: a = α from g3x3(var) / den, 0 where ok is 0, with den = g3x3(ok)
- * (the binomial 3x3 blur (1/4, 1/2, 1/4)^2, taps outside the image dropped, so var / den is the
- * blur over ok pixels renormalised: var is 0 where ok is 0). One per ISA, like the rows;
- * returns -1 when out of memory. */
-typedef int (*eaw_auto_alpha_fn)(const float *var, const float *den, const float *ok, int w, int h,
-                                 float sl, float eps, int threads, float *a);
-int eaw_auto_alpha_scalar(const float *var, const float *den, const float *ok, int w, int h,
+ * where ok is 1 and 0 where it is 0 (g3x3: the binomial 3x3 blur (1/4, 1/2, 1/4)^2, taps
+ * outside the image dropped, so var / den is the blur over ok pixels renormalised: var is 0
+ * where ok is 0). With make_den (the first level) den is computed from ok and stored on the
+ * way; otherwise it is read (and ok is not). One per ISA, like the rows; returns -1 when out
+ * of memory. */
+typedef int (*eaw_auto_alpha_fn)(const float *var, float *den, const float *ok, int make_den, int w,
+                                 int h, float sl, float eps, int threads, float *a);
+int eaw_auto_alpha_scalar(const float *var, float *den, const float *ok, int make_den, int w, int h,
                           float sl, float eps, int threads, float *a);
-int eaw_auto_alpha_avx2(const float *var, const float *den, const float *ok, int w, int h, float sl,
-                        float eps, int threads, float *a);
-int eaw_auto_alpha_avx512(const float *var, const float *den, const float *ok, int w, int h,
+int eaw_auto_alpha_avx2(const float *var, float *den, const float *ok, int make_den, int w, int h,
+                        float sl, float eps, int threads, float *a);
+int eaw_auto_alpha_avx512(const float *var, float *den, const float *ok, int make_den, int w, int h,
                           float sl, float eps, int threads, float *a);
 
-/* dst = g3x3(src) as above, unnormalised (auto_kernel.c); -1 when out of memory. */
-int eaw_auto_blur3(const float *src, int w, int h, int threads, float *dst);
-/* Row y of the same into dst[0..w), through the caller's buffer v of w + 2 floats (for passes
- * that use the blur of a row at once instead of storing a plane). */
+/* Row y of g3x3(src), unnormalised, into dst[0..w), through the caller's buffer v of w + 2
+ * floats (auto_kernel.c; for passes that use the blur of a row at once). */
 void eaw_auto_blur3_row(const float *src, int w, int h, int y, float *v, float *dst);
 
 #ifdef EAW_AUTO_KERNEL_IMPL
@@ -108,8 +108,8 @@ static ALWAYS_INLINE void ak_blur_row(const float *src, int w, int h, int y, flo
         dst[x] = 0.25f * v[x] + 0.5f * v[x + 1] + 0.25f * v[x + 2];
 }
 
-int ALPHA_FN(const float *var, const float *den, const float *ok, int w, int h, float sl, float eps,
-             int threads, float *a)
+int ALPHA_FN(const float *var, float *den, const float *ok, int make_den, int w, int h, float sl,
+             float eps, int threads, float *a)
 {
     const float log2e = 1.44269504f;
     int nomem = 0;
@@ -121,15 +121,21 @@ int ALPHA_FN(const float *var, const float *den, const float *ok, int w, int h, 
         for (int y = 0; y < h; y++) {
             if (!v) continue;
             float *g = v + w + 2;
-            ak_blur_row(var, w, h, y, v, g);
             const size_t o = (size_t)y * w;
-            const float *e = den + o, *k = ok + o;
-            float *ar = a + o;
-            /* den >= 1/4 at an ok pixel (its own tap). */
+            float *e = den + o, *ar = a + o;
+            if (make_den) {
+                const float *k = ok + o;
+                ak_blur_row(ok, w, h, y, v, g);
+                AK_SIMD
+                for (int x = 0; x < w; x++)
+                    e[x] = k[x] > 0 ? g[x] : 0.0f;
+            }
+            ak_blur_row(var, w, h, y, v, g);
+            /* den >= 1/4 at an ok pixel (its own tap), 0 elsewhere. */
 #pragma omp simd
             for (int x = 0; x < w; x++) {
                 float d = e[x] > 0 ? e[x] : 1.0f;
-                ar[x] = k[x] > 0 ? sqrtf(log2e / (sl * sqrtf(g[x] / d) + eps)) : 0.0f;
+                ar[x] = e[x] > 0 ? sqrtf(log2e / (sl * sqrtf(g[x] / d) + eps)) : 0.0f;
             }
         }
         free(v);
