@@ -259,7 +259,8 @@ typedef struct cli_run {
     double rss_mb;
 } cli_run;
 
-static int run_cli(const char *eawdenoise, const char *path, const char *outdir, cli_run *cr)
+static int run_cli(const char *eawdenoise, const char *path, const char *outdir, const char *mode,
+                   cli_run *cr)
 {
     char out[1024], log[1024];
     snprintf(out, sizeof out, "%s/bench_out.exr", outdir);
@@ -270,7 +271,7 @@ static int run_cli(const char *eawdenoise, const char *path, const char *outdir,
     pid_t pid = fork();
     if (pid == 0) {
         if (!freopen("/dev/null", "w", stdout) || !freopen(log, "w", stderr)) _exit(127);
-        execl(eawdenoise, eawdenoise, path, "-o", out, "--only-color", "--mode", "literal", "-v",
+        execl(eawdenoise, eawdenoise, path, "-o", out, "--only-color", "--mode", mode, "-v",
               (char *)NULL);
         _exit(127);
     }
@@ -291,20 +292,63 @@ static int run_cli(const char *eawdenoise, const char *path, const char *outdir,
     return 1;
 }
 
-/* Median of runs end-to-end runs, per field; wall NaN on failure. */
-static cli_run e2e_median(const char *eawdenoise, const char *path, const char *outdir)
+/* Median of runs end-to-end runs in --mode mode, per field; wall NaN on failure. */
+static cli_run e2e_median_mode(const char *eawdenoise, const char *path, const char *outdir,
+                               const char *mode)
 {
     double t[5][32];
     cli_run c = {NAN, NAN, NAN, NAN, NAN};
     for (int r = 0; r < runs; r++) {
         cli_run one;
-        if (!run_cli(eawdenoise, path, outdir, &one)) return c;
+        if (!run_cli(eawdenoise, path, outdir, mode, &one)) return c;
         t[0][r] = one.wall, t[1][r] = one.read, t[2][r] = one.filter, t[3][r] = one.write;
         t[4][r] = one.rss_mb;
     }
     c.wall = median(t[0], runs), c.read = median(t[1], runs), c.filter = median(t[2], runs);
     c.write = median(t[3], runs), c.rss_mb = median(t[4], runs);
     return c;
+}
+
+static cli_run e2e_median(const char *eawdenoise, const char *path, const char *outdir)
+{
+    return e2e_median_mode(eawdenoise, path, outdir, "literal");
+}
+
+/* A Blender-style copy of src at dst: Blender's "half" EXR option keeps Position, Normal and
+ * Depth (and the Denoising Normal/Depth) float and writes every other pass as half; zip. */
+static int make_blender_half(const char *src, const char *dst, int *nfloat, int *nhalf)
+{
+    char err[256] = "";
+    eaw_exr *f = NULL;
+    int ok = eaw_exr_open(src, 0, &f, err, sizeof err) == EAW_OK &&
+             eaw_exr_load(f, 0, NULL, 0, err, sizeof err) == EAW_OK;
+    static const char *const keep_float[] = {".Position.", ".Normal.", ".Depth.",
+                                             ".Denoising Normal.", ".Denoising Depth."};
+    for (int c = 0; ok && c < f->parts[0].nchannels; c++) {
+        eaw_channel *ch = &f->parts[0].channels[c];
+        int fl = 0;
+        for (size_t k = 0; k < sizeof keep_float / sizeof keep_float[0]; k++)
+            fl |= strstr(ch->name, keep_float[k]) != NULL;
+        if (ch->type == EAW_PIXEL_FLOAT && !fl) ch->type = EAW_PIXEL_HALF;
+        *nfloat += ch->type == EAW_PIXEL_FLOAT;
+        *nhalf += ch->type == EAW_PIXEL_HALF;
+    }
+    if (ok) ok = eaw_exr_write(dst, f->parts, 1, f, NULL, NULL, 0, err, sizeof err) == EAW_OK;
+    if (!ok) fprintf(stderr, "bench: %s from %s: %s\n", dst, src, err);
+    eaw_exr_close(f);
+    return ok;
+}
+
+/* One summary line of an end-to-end run; its peak RSS against the decoded channels used. */
+static void e2e_summary(const char *what, const char *mode, const cli_run *c, int used,
+                        double decoded_mb)
+{
+    printf("  end to end, %s, --mode %s --only-color (zip, the input's precision): %.0f ms wall, "
+           "median of %d "
+           "(its own split: read %.0f, filter %.0f, write %.0f ms; the rest is process start-up "
+           "and exit); peak RSS %.0f MB = %.2fx the %d decoded float channels it uses (%.0f MB)\n",
+           what, mode, 1e3 * c->wall, runs, 1e3 * c->read, 1e3 * c->filter, 1e3 * c->write,
+           c->rss_mb, c->rss_mb / decoded_mb, used, decoded_mb);
 }
 
 /* Open Image Denoise through its oidnDenoise tool, on PFM copies of colour, albedo, normal. */
@@ -378,10 +422,15 @@ static double relmse_of(const img *ref, float *const o[3])
                : NAN;
 }
 
+static void e2e_row_as(const char *name, const char *method, const cli_run *c)
+{
+    fprintf(csv, "%s,%s,5,1,0.1,1,%.4f,%.4f,,,,%.4f,%.4f,%.1f\n", name, method, 1e3 * c->filter,
+            1e3 * c->wall, 1e3 * c->read, 1e3 * c->write, c->rss_mb);
+}
+
 static void e2e_row(const char *name, const cli_run *c)
 {
-    fprintf(csv, "%s,eawdenoise_default,5,1,0.1,1,%.4f,%.4f,,,,%.4f,%.4f,%.1f\n", name,
-            1e3 * c->filter, 1e3 * c->wall, 1e3 * c->read, 1e3 * c->write, c->rss_mb);
+    e2e_row_as(name, "eawdenoise_default", c);
 }
 
 int main(int argc, char **argv)
@@ -543,40 +592,64 @@ int main(int argc, char **argv)
         params_of(&p, 5, 1, 0.1, 1, EAW_ISA_AUTO);
         p.mode = EAW_MODE_AUTO;
         double tauto = time_filter(&fa, &p, o, runs);
-        /* what eawdenoise decodes for a literal run with --only-color: colour + alpha, normal,
-         * position, albedo */
-        int used = 0;
+        /* What eawdenoise decodes with --only-color: literal, colour + alpha, normal, position,
+         * albedo; auto also Depth, Emit and Env (and a variance AOV, which these files lack). */
+        int used = 0, used_auto = 0;
         for (int c = 0; c < m.f->parts[0].nchannels; c++) {
             const char *cn = m.f->parts[0].channels[c].name;
-            used += strncmp(cn, LAYER "Combined.", 19) == 0 ||
-                    strncmp(cn, LAYER "Normal.", 17) == 0 ||
-                    strncmp(cn, LAYER "Position.", 19) == 0 ||
-                    strncmp(cn, LAYER "Denoising Albedo.", 27) == 0;
+            int lit = strncmp(cn, LAYER "Combined.", 19) == 0 ||
+                      strncmp(cn, LAYER "Normal.", 17) == 0 ||
+                      strncmp(cn, LAYER "Position.", 19) == 0 ||
+                      strncmp(cn, LAYER "Denoising Albedo.", 27) == 0;
+            used += lit;
+            used_auto += lit || strcmp(cn, LAYER "Depth.Z") == 0 ||
+                         strncmp(cn, LAYER "Emit.", 15) == 0 || strncmp(cn, LAYER "Env.", 14) == 0;
         }
-        double decoded_mb = used * (double)n * 4 / (1024.0 * 1024.0);
+        double mb = (double)n * 4 / (1024.0 * 1024.0);
         free(buf);
         unload(&m);
         cli_run e2e = e2e_median(eawdenoise, path, outdir);
+        cli_run e2e_auto = e2e_median_mode(eawdenoise, path, outdir, "auto");
+        /* The same scene as Blender writes it with its half option, made here from the file. */
+        char half[1100];
+        snprintf(half, sizeof half, "%s/atrium_1080p_blender_half.exr", outdir);
+        int nfloat = 0, nhalf = 0, have_half = make_blender_half(path, half, &nfloat, &nhalf);
+        cli_run h = {NAN, NAN, NAN, NAN, NAN}, h_auto = h;
+        if (have_half) {
+            h = e2e_median(eawdenoise, half, outdir);
+            h_auto = e2e_median_mode(eawdenoise, half, outdir, "auto");
+            remove(half);
+        }
         fprintf(csv, "atrium_1080p_4spp,eaw_1thread,5,0.5,0.2,0.3,%.4f,,,,,,,\n", 1e3 * t1);
         fprintf(csv, "atrium_1080p_4spp,eaw_2threads,5,0.5,0.2,0.3,%.4f,,,,,,,\n", 1e3 * t2);
         fprintf(csv, "atrium_1080p_4spp,literal_2threads,5,0.5,0.2,0.3,%.4f,,,,,,,\n", 1e3 * tl);
         fprintf(csv, "atrium_1080p_4spp,auto_2threads,5,0,0,0,%.4f,,,,,,,\n", 1e3 * tauto);
         e2e_row("atrium_1080p_4spp", &e2e);
+        e2e_row_as("atrium_1080p_4spp", "eawdenoise_auto", &e2e_auto);
+        if (have_half) {
+            e2e_row_as("atrium_1080p_blender_half", "eawdenoise_default", &h);
+            e2e_row_as("atrium_1080p_blender_half", "eawdenoise_auto", &h_auto);
+        }
         printf("\nsummary, 1920x1080 atrium 4 spp, 5 levels, colour+normal+position:\n"
                "  fast filter (%s): 1 thread %.1f ms, 2 threads %.1f ms (median of %d); "
                "%.2f ns/pixel/level at 2 threads\n"
                "  thread scaling 1->2: %.2fx\n"
                "  literal path, 2 threads: %.0f ms; speed-up %.1fx\n"
-               "  auto mode, 5 levels, 2 threads: %.0f ms\n"
-               "  end to end (eawdenoise defaults --only-color: read + filter + write zip float): "
-               "%.0f ms wall, median of %d; its own split read %.0f ms, filter %.0f ms, write %.0f "
-               "ms (the rest is process start-up and freeing)\n"
-               "  peak RSS of eawdenoise: %.0f MB = %.2fx the %d decoded float channels it uses "
-               "(%.0f MB)\n",
+               "  auto mode, 5 levels, 2 threads: %.0f ms\n",
                eaw_isa_name(eaw_isa_detect()), 1e3 * t1, 1e3 * t2, runs, 1e9 * t2 / ((double)n * 5),
-               t1 / t2, 1e3 * tl, tl / t2, 1e3 * tauto, 1e3 * e2e.wall, runs, 1e3 * e2e.read,
-               1e3 * e2e.filter, 1e3 * e2e.write, e2e.rss_mb, e2e.rss_mb / decoded_mb, used,
-               decoded_mb);
+               t1 / t2, 1e3 * tl, tl / t2, 1e3 * tauto);
+        e2e_summary("atrium 1080p, 43 float channels", "literal", &e2e, used, used * mb);
+        e2e_summary("atrium 1080p, 43 float channels", "auto", &e2e_auto, used_auto,
+                    used_auto * mb);
+        if (have_half) {
+            char what[128];
+            snprintf(what, sizeof what, "the same as Blender's half EXR (%d float, %d half)",
+                     nfloat, nhalf);
+            e2e_summary(what, "literal", &h, used, used * mb);
+            e2e_summary(what, "auto", &h_auto, used_auto, used_auto * mb);
+        } else {
+            printf("  end to end, Blender-style half copy: not made (see above)\n");
+        }
     }
     if (nspeed) {
         double sp[16];
