@@ -47,7 +47,7 @@ static void usage(FILE *out)
           "      --variance-estimator moments|mad  auto, without a variance AOV (default moments)\n"
           "      --no-skip            auto: filter every pixel (no noise-free/tile/term skips)\n"
           "      --isa NAME           auto, reference, scalar, avx2, avx512 (default auto)\n"
-          "      --passes             filter Blender's light passes (DiffDir ... TransInd) apart\n"
+          "      --passes             filter Blender's light passes (DiffDir ... VolumeInd) apart\n"
           "                           and recombine them into the colour (see PASSES)\n"
           "      --pass-sigma P=S[,P=S...]  with --passes: colour sigma of light pass P\n"
           "                           (literal: --sigma-color, auto: --sigma-luminance)\n"

@@ -14,7 +14,7 @@
  * Blender's light passes are already demodulated: "BSDF color is not included in this pass"
  * (Blender manual, Render Passes, Light), and its compositor rebuilds the image as
  *     Combined = DiffCol·(DiffDir + DiffInd) + GlossCol·(GlossDir + GlossInd)
- *              + TransCol·(TransDir + TransInd) + Emit + Env.
+ *              + TransCol·(TransDir + TransInd) + VolumeDir + VolumeInd + Emit + Env.
  * So DiffDir is exactly the radiance DiffCol·DiffDir divided by its own Col, the texture-free
  * signal the filter should see: each pass is filtered as it is and multiplied by its Col when
  * recombined. Where Col is 0 (no surface of that kind, or the sky) Blender writes the pass as 0:
@@ -26,7 +26,8 @@
 static const char *const light_names[EAW_LIGHT_COUNT][3] = {
     {"DiffDir", "Diffuse Direct", NULL},       {"DiffInd", "Diffuse Indirect", NULL},
     {"GlossDir", "Glossy Direct", NULL},       {"GlossInd", "Glossy Indirect", NULL},
-    {"TransDir", "Transmission Direct", NULL}, {"TransInd", "Transmission Indirect", NULL}};
+    {"TransDir", "Transmission Direct", NULL}, {"TransInd", "Transmission Indirect", NULL},
+    {"VolumeDir", "Volume Direct", NULL},      {"VolumeInd", "Volume Indirect", NULL}};
 static const char *const col_names[EAW_LIGHT_GROUPS][3] = {
     {"DiffCol", "Diffuse Color", NULL},
     {"GlossCol", "Glossy Color", NULL},
@@ -77,7 +78,7 @@ eaw_result eaw_pass_sigma_parse(const char *spec, float sigma[EAW_LIGHT_COUNT], 
         if (k < 0) {
             snprintf(err, errlen,
                      "--pass-sigma: unknown light pass '%.*s' (known: DiffDir, DiffInd, GlossDir, "
-                     "GlossInd, TransDir, TransInd)",
+                     "GlossInd, TransDir, TransInd, VolumeDir, VolumeInd)",
                      (int)(eq - s), s);
             return EAW_ERR_ARG;
         }
@@ -121,12 +122,13 @@ eaw_result eaw_passes_detect(const eaw_exr *f, const char *layer, eaw_passes *ps
     if (!any) {
         snprintf(err, errlen,
                  "--passes: no light passes (DiffDir, DiffInd, GlossDir, GlossInd, TransDir, "
-                 "TransInd) in layer '%s'; enable them under View Layer > Passes > Light, or drop "
+                 "TransInd, VolumeDir, VolumeInd) in layer '%s'; enable them under View Layer > "
+                 "Passes > Light, or drop "
                  "--passes",
                  layer ? layer : "");
         return EAW_ERR_CHANNELS;
     }
-    for (int k = 0; k < EAW_LIGHT_COUNT; k++)
+    for (int k = 0; k < EAW_LIGHT_COLOURED; k++)
         if (ps->light[k].part >= 0 && ps->col[k / 2].part < 0) {
             snprintf(err, errlen,
                      "--passes: %s has no %s pass to multiply it by; enable %s in Blender, or drop "
@@ -194,6 +196,8 @@ static float recombine(const eaw_passes *ps, const float *const light[EAW_LIGHT_
             if (light[k][c]) l += light[k][c][i];
         sum += ps->colp[g][c][i] * l;
     }
+    for (int k = EAW_LIGHT_COLOURED; k < EAW_LIGHT_COUNT; k++)
+        if (light[k][c]) sum += light[k][c][i];
     return sum;
 }
 
@@ -263,13 +267,20 @@ eaw_result eaw_passes_run(eaw_passes *ps, const eaw_frame *guides, const float *
             continue;
         }
         double t1 = now();
-        const float *const *col = ps->colp[k / 2];
         long long nocol = 0;
-        for (size_t i = 0; i < n; i++) {
-            int none = !(col[0][i] >= EAW_PASSES_COL_EPS) && !(col[1][i] >= EAW_PASSES_COL_EPS) &&
-                       !(col[2][i] >= EAW_PASSES_COL_EPS);
-            nocol += none;
-            mask[i] = (float)(none || (guides->background && guides->background[i] != 0));
+        if (k < EAW_LIGHT_COLOURED) {
+            const float *const *col = ps->colp[k / 2];
+            for (size_t i = 0; i < n; i++) {
+                int none = !(col[0][i] >= EAW_PASSES_COL_EPS) &&
+                           !(col[1][i] >= EAW_PASSES_COL_EPS) && !(col[2][i] >= EAW_PASSES_COL_EPS);
+                nocol += none;
+                mask[i] = (float)(none || (guides->background && guides->background[i] != 0));
+            }
+        } else {
+            /* Volume light has no Col and lies in front of the sky as well as of surfaces, so
+             * no pixel is held out: the background is filtered too (guided by the surfaces
+             * behind, which is all the guides there are). */
+            memset(mask, 0, n * sizeof *mask);
         }
         eaw_frame fr = *guides;
         for (int c = 0; c < 3; c++) {
@@ -399,7 +410,7 @@ void eaw_passes_list(FILE *out, const eaw_exr *f, const char *layer)
         if (eaw_aov_find_rgb(f, layer, light_names[k], &ref))
             fprintf(out, "%s%s", n++ ? ", " : "", light_names[k][0]);
     if (!n) {
-        fputs("(no light passes: --passes needs DiffDir ... TransInd)\n", out);
+        fputs("(no light passes: --passes needs DiffDir ... VolumeInd)\n", out);
         return;
     }
     int missing = 0;

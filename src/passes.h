@@ -12,7 +12,8 @@
 extern "C" {
 #endif
 
-/* The light passes, in Blender's order; pass k belongs to colour group k / 2. */
+/* The light passes, in Blender's order; pass k < EAW_LIGHT_COLOURED belongs to colour group
+ * k / 2; the volume passes have no colour pass (Blender adds them to Combined as they are). */
 enum {
     EAW_LIGHT_DIFF_DIR = 0,
     EAW_LIGHT_DIFF_IND,
@@ -20,9 +21,12 @@ enum {
     EAW_LIGHT_GLOSS_IND,
     EAW_LIGHT_TRANS_DIR,
     EAW_LIGHT_TRANS_IND,
+    EAW_LIGHT_VOLUME_DIR,
+    EAW_LIGHT_VOLUME_IND,
     EAW_LIGHT_COUNT
 };
-#define EAW_LIGHT_GROUPS 3 /* DiffCol, GlossCol, TransCol */
+#define EAW_LIGHT_COLOURED EAW_LIGHT_VOLUME_DIR /* passes below this have a Col */
+#define EAW_LIGHT_GROUPS 3                      /* DiffCol, GlossCol, TransCol */
 
 /* A Col below this in every channel is no surface of that kind: the pass is passed through. */
 #define EAW_PASSES_COL_EPS 1e-4f

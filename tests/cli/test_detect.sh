@@ -38,7 +38,7 @@ expect_msg "  position  position.X, position.Y, position.Z"
 expect_msg "  albedo    albedo.R, albedo.G, albedo.B"
 expect_msg "  depth     Z"
 expect_msg "  alpha     A"
-expect_msg "  passes    (no light passes: --passes needs DiffDir ... TransInd)"
+expect_msg "  passes    (no light passes: --passes needs DiffDir ... VolumeInd)"
 expect_exit 0 "$EAWDENOISE" --mode literal generic_lower.exr -o gl.exr
 $PY "$ROOT/tests/cli/check_output.py" generic_lower.exr gl.exr "" || fail "generic output"
 

@@ -10,6 +10,12 @@ out = args[0] if args else "."
 # Optional: WxH SPP NAME renders one frame of that size instead of the committed set
 # (the 1080p speed measurement uses "1920x1080 4 blender34_1080p.exr").
 custom = args[1:4] if len(args) >= 4 else None
+# "volume" instead: the same scene in a scattering world volume, with Blender's VolumeDir and
+# VolumeInd passes (and Transmission) enabled: blender34_volume_4spp.exr and its 256-spp
+# reference blender34_volume_ref.exr, for --passes.
+volume = args[1:2] == ["volume"]
+if volume:
+    custom = None
 
 bpy.ops.wm.read_factory_settings(use_empty=True)
 scene = bpy.context.scene
@@ -60,6 +66,10 @@ scene.world = world
 world.use_nodes = True
 world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.3, 0.4, 0.6, 1)
 world.node_tree.nodes["Background"].inputs["Strength"].default_value = 1.0
+if volume:
+    vs = world.node_tree.nodes.new("ShaderNodeVolumeScatter")
+    vs.inputs["Density"].default_value = 0.04
+    world.node_tree.links.new(vs.outputs["Volume"], world.node_tree.nodes["World Output"].inputs["Volume"])
 
 bpy.ops.object.camera_add(location=(0, -6, 2.2), rotation=(1.35, 0, 0))
 scene.camera = bpy.context.object
@@ -78,6 +88,12 @@ vl.use_pass_glossy_color = True
 vl.use_pass_emit = True
 vl.use_pass_environment = True
 vl.cycles.denoising_store_passes = True
+if volume:
+    vl.use_pass_transmission_direct = True
+    vl.use_pass_transmission_indirect = True
+    vl.use_pass_transmission_color = True
+    vl.cycles.use_pass_volume_direct = True
+    vl.cycles.use_pass_volume_indirect = True
 
 settings = scene.render.image_settings
 settings.file_format = "OPEN_EXR_MULTILAYER"
@@ -87,6 +103,8 @@ jobs = ((4, "32", "blender34_4spp.exr"), (4, "16", "blender34_4spp_half.exr"),
         (256, "32", "blender34_ref.exr"))
 if custom:
     jobs = ((int(custom[1]), "32", custom[2]),)
+if volume:
+    jobs = ((4, "32", "blender34_volume_4spp.exr"), (256, "32", "blender34_volume_ref.exr"))
 for spp, depth, name in jobs:
     scene.cycles.samples = spp
     settings.color_depth = depth

@@ -24,7 +24,8 @@ def rgb(d, p):
 
 
 def blender_combined(d):
-    """Blender's compositor: sum over groups of Col*(Dir+Ind), plus Emit and Env."""
+    """Blender's compositor: sum over groups of Col*(Dir+Ind), plus the volume light (which has
+    no Col), Emit and Env."""
     h, w = next(iter(d.values())).shape
     s = np.zeros((3, h, w), np.float64)
     for g, col in GROUPS.items():
@@ -35,7 +36,7 @@ def blender_combined(d):
         for x in light:
             if x is not None:
                 s += c.astype(np.float64) * x
-    for p in ("Emit", "Env"):
+    for p in ("VolumeDir", "VolumeInd", "Emit", "Env"):
         x = rgb(d, p)
         if x is not None:
             s += x

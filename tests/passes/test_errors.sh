@@ -10,7 +10,7 @@ all=DiffDir,DiffInd,GlossDir,GlossInd,TransDir,TransInd
 # Input errors, exit 1.
 $PY "$LIB" synth none.exr drop=$all || fail "synth none"
 expect_exit 1 "$EAWDENOISE" none.exr -o o1.exr --passes &&
-    expect_msg "eawdenoise: none.exr: --passes: no light passes (DiffDir, DiffInd, GlossDir, GlossInd, TransDir, TransInd) in layer 'ViewLayer'; enable them under View Layer > Passes > Light, or drop --passes" &&
+    expect_msg "eawdenoise: none.exr: --passes: no light passes (DiffDir, DiffInd, GlossDir, GlossInd, TransDir, TransInd, VolumeDir, VolumeInd) in layer 'ViewLayer'; enable them under View Layer > Passes > Light, or drop --passes" &&
     ok "no light passes: exit 1"
 [ "$(printf '%s\n' "$OUT" | wc -l)" -eq 1 ] || fail "not one line: $OUT"
 [ -e o1.exr ] && fail "output left behind"
@@ -23,9 +23,17 @@ expect_exit 1 "$EAWDENOISE" nocol.exr -o o2.exr --passes &&
 $PY "$LIB" synth open.exr drop=GlossDir || fail "synth open"
 expect_exit 1 "$EAWDENOISE" open.exr -o o3.exr --passes &&
     expect_msg "--passes: the light passes add up to the colour only within" &&
-    expect_msg "(absent: GlossDir); enable the missing passes in Blender, or drop --passes" &&
+    expect_msg "(absent: GlossDir, VolumeDir, VolumeInd); enable the missing passes in Blender, or drop --passes" &&
     ok "passes that do not add up: exit 1"
 [ -e o3.exr ] && fail "output left behind"
+# Blender's volume frame without its VolumeDir/VolumeInd passes: the volume's light is missing.
+all_but_volume=$($PY -c 'import OpenImageIO as o,sys; print(",".join(c for c in o.ImageInput.open(sys.argv[1]).spec().channelnames if ".Volume" not in c))' "$D/blender34_volume_4spp.exr")
+oiiotool "$D/blender34_volume_4spp.exr" --ch "$all_but_volume" -o novol.exr 2>/dev/null ||
+    fail "oiiotool novol"
+expect_exit 1 "$EAWDENOISE" novol.exr -o o5.exr --passes &&
+    expect_msg "(absent: VolumeDir, VolumeInd); enable the missing passes in Blender" &&
+    ok "volume light without volume passes: exit 1"
+[ -e o5.exr ] && fail "output left behind"
 # A single-layer RGB file has none either.
 oiiotool none.exr --ch ViewLayer.Combined.R,ViewLayer.Combined.G,ViewLayer.Combined.B \
     --chnames R,G,B -o plain.exr 2>/dev/null || fail "oiiotool"
@@ -46,7 +54,7 @@ expect_exit 2 "$EAWDENOISE" "$D/blender34_4spp.exr" -o u.exr --pass-sigma DiffIn
     expect_msg "eawdenoise: --pass-sigma needs --passes; see 'eawdenoise --help'" &&
     ok "--pass-sigma alone: exit 2"
 expect_exit 2 "$EAWDENOISE" "$D/blender34_4spp.exr" -o u.exr --passes --pass-sigma Diff=2 &&
-    expect_msg "--pass-sigma: unknown light pass 'Diff' (known: DiffDir, DiffInd, GlossDir, GlossInd, TransDir, TransInd)" &&
+    expect_msg "--pass-sigma: unknown light pass 'Diff' (known: DiffDir, DiffInd, GlossDir, GlossInd, TransDir, TransInd, VolumeDir, VolumeInd)" &&
     ok "unknown pass: exit 2"
 expect_exit 2 "$EAWDENOISE" "$D/blender34_4spp.exr" -o u.exr --passes --pass-sigma DiffInd=-1 &&
     expect_msg "--pass-sigma: DiffInd: '-1' is not a positive number" && ok "negative sigma: exit 2"

@@ -12,7 +12,7 @@ $PY -c 'import OpenImageIO, numpy' 2>/dev/null || skip "needs python3-openimagei
 
 # (1) Blender 3.4's own passes: float files within half-float precision (2^-11 relative),
 # the half file within 4 half ulps (each factor is rounded to half before the product).
-for f in blender34_ref.exr blender34_4spp.exr; do
+for f in blender34_ref.exr blender34_4spp.exr blender34_volume_ref.exr blender34_volume_4spp.exr; do
     $PY "$LIB" closure "$D/$f" 4.9e-4 && ok "Blender formula closes on $f" || fail "closure $f"
 done
 $PY "$LIB" closure "$D/blender34_4spp_half.exr" 2e-3 && ok "closes on the half file" ||
@@ -47,6 +47,22 @@ for m in literal auto; do
     expect_exit 0 "$EAWDIFF" --fail "relmse=$in_rel" --no-ssim --no-flip "$D/blender34_ref.exr" \
         b_$m.exr && ok "$m: relMSE below the input's ($in_rel)"
 done
+# Blender's frame in a scattering world volume (VolumeDir, VolumeInd, no Col: added as they
+# are): every pass recombines, VolumeDir is filtered, and in auto mode the result is below the
+# input against the 256-spp render (measured 0.032 against 0.048; the colour alone 0.039).
+V=$D/blender34_volume
+vin=$("$EAWDIFF" --json --no-ssim --no-flip "${V}_ref.exr" "${V}_4spp.exr" |
+    $PY -c 'import json,sys; print(json.load(sys.stdin)["tests"][0]["relmse"])') || fail "eawdiff"
+for m in literal auto; do
+    expect_exit 0 "$EAWDENOISE" "${V}_4spp.exr" -o v_$m.exr --passes --mode $m --json || continue
+    printf '%s' "$OUT" | $PY -c 'import json,sys; p={x["name"]: x["status"] for x in json.load(sys.stdin)["passes"]["light"]}; assert p["VolumeDir"] == "filtered" and p["VolumeInd"] == "skipped-empty", p' &&
+        ok "$m: VolumeDir filtered, VolumeInd (all zero) skipped" || fail "$m: volume pass status: $OUT"
+    $PY "$LIB" closure v_$m.exr 1e-5 && ok "$m: volume output closes" || fail "$m: volume closure"
+    $PY "$LIB" compare "${V}_4spp.exr" v_$m.exr 0 Combined.A,Emit,Env,DiffCol,GlossCol,TransCol &&
+        ok "$m: volume frame's alpha and Col as read" || fail "$m: volume alpha/Col changed"
+done
+expect_exit 0 "$EAWDIFF" --fail "relmse=$($PY -c "print($vin * 0.8)")" --no-ssim --no-flip \
+    "${V}_ref.exr" v_auto.exr && ok "auto: volume relMSE <= 0.8 input ($vin)"
 # A traced frame with a variance AOV (auto mode shares it out to the passes): the output still
 # recombines, and is well below the input against a 128-spp render (measured 0.18x).
 if [ -x "$EAWTRACE" ]; then

@@ -12,10 +12,11 @@ static float planes[EAW_LIGHT_COUNT + EAW_LIGHT_GROUPS + 3][3][N];
 
 /* Pixel i's value of pass k, channel c: constant over the image so the filter is the identity,
  * except that pixels with x < 4 have no surface (Col 0) and a huge or infinite pass there;
- * GlossInd is 0 everywhere. */
+ * GlossInd is 0 everywhere. The volume passes have no Col: constant everywhere. */
 static float light_value(int k, int c, int i)
 {
     if (k == EAW_LIGHT_GLOSS_IND) return 0.0f; /* empty: skipped */
+    if (k >= EAW_LIGHT_COLOURED) return 0.05f * (float)(k + 1) + 0.01f * (float)c;
     if (i % W < 4) return (i & 1) ? INFINITY : 1e30f;
     return 0.1f * (float)(k + 1) + 0.03f * (float)c;
 }
@@ -78,6 +79,8 @@ static void run(int mode, int no_skip, float *comb[3], eaw_passes_report *rep)
                 if (col_value(g, c, i) != 0)
                     want += (double)col_value(g, c, i) *
                             ((double)light_value(2 * g, c, i) + light_value(2 * g + 1, c, i));
+            for (int k = EAW_LIGHT_COLOURED; k < EAW_LIGHT_COUNT; k++)
+                want += light_value(k, c, i); /* volume light: no Col */
             CHECK(isfinite(comb[c][i]));
             CHECK_NEAR(comb[c][i], want, 1e-6 * fabs(want) + 1e-7);
         }
@@ -108,6 +111,8 @@ int main(void)
         CHECK(r2.pass[EAW_LIGHT_GLOSS_IND].status == EAW_PASS_FILTERED);
         CHECK(r1.pass[EAW_LIGHT_DIFF_DIR].status == EAW_PASS_FILTERED);
         CHECK(r1.pass[EAW_LIGHT_DIFF_DIR].pixels_no_col == 4 * H);
+        CHECK(r1.pass[EAW_LIGHT_VOLUME_DIR].status == EAW_PASS_FILTERED);
+        CHECK(r1.pass[EAW_LIGHT_VOLUME_DIR].pixels_no_col == 0);
         CHECK(memcmp(cbuf[0], cbuf[1], sizeof cbuf[0]) == 0); /* skip = no skip, bit-exact */
     }
 
@@ -115,6 +120,8 @@ int main(void)
     char err[256];
     CHECK(eaw_pass_sigma_parse("DiffInd=2,glossy direct=0.5", s, err, sizeof err) == EAW_OK);
     CHECK(s[EAW_LIGHT_DIFF_IND] == 2.0f && s[EAW_LIGHT_GLOSS_DIR] == 0.5f && s[0] == 0);
+    CHECK(eaw_pass_sigma_parse("volumeind=3,Volume Direct=0.25", s, err, sizeof err) == EAW_OK);
+    CHECK(s[EAW_LIGHT_VOLUME_IND] == 3.0f && s[EAW_LIGHT_VOLUME_DIR] == 0.25f);
     CHECK(eaw_pass_sigma_parse("DiffInd=0", s, err, sizeof err) == EAW_ERR_ARG);
     CHECK(eaw_pass_sigma_parse("DiffInd=2x", s, err, sizeof err) == EAW_ERR_ARG);
     CHECK(eaw_pass_sigma_parse("DiffInd=inf", s, err, sizeof err) == EAW_ERR_ARG);
