@@ -234,7 +234,22 @@ eaw_result eaw_filter(const eaw_frame *frame, float *const out[3], const eaw_par
     if (n / (size_t)frame->width != (size_t)frame->height || n > SIZE_MAX / (6 * sizeof(double)))
         return EAW_ERR_ARG;
     if (out_aliases(frame, out, n)) return EAW_ERR_ARG;
-    if (params->mode == EAW_MODE_AUTO) return eaw_auto_filter(frame, out, params, report);
+    /* threads 0 (all cores) on a small frame: fewer threads. A level is a few hundred
+     * microseconds of work there, less than what each OpenMP barrier can cost on a loaded
+     * machine (a 64x40 frame took 80-340 ms with 2 threads at load 5, 1 ms with one). The
+     * output does not depend on the thread count, and an explicit count is always honoured. */
+    eaw_params pt = *params;
+    if (pt.threads == 0) {
+        size_t most = n / EAW_PIXELS_PER_THREAD;
+        int all = omp_get_max_threads();
+        pt.threads = most < 1 ? 1 : most < (size_t)all ? (int)most : all;
+    }
+    params = &pt;
+    if (params->mode == EAW_MODE_AUTO) {
+        eaw_result ra = eaw_auto_filter(frame, out, params, report);
+        if (ra == EAW_OK && report) report->threads_used = params->threads;
+        return ra;
+    }
     if (params->mode != EAW_MODE_LITERAL) return EAW_ERR_ARG;
 
     eaw_isa isa = params->isa;
@@ -289,6 +304,7 @@ eaw_result eaw_filter(const eaw_frame *frame, float *const out[3], const eaw_par
     if (r != EAW_OK) return r;
     if (report) {
         report->isa_used = isa;
+        report->threads_used = job.threads;
         report->levels_run = job.levels;
         report->nonfinite_in =
             job.nonfinite_in >= 0 ? job.nonfinite_in : count_nonfinite(job.color, n, job.threads);

@@ -88,7 +88,8 @@ typedef struct eaw_params {
     float sigma_position; /* σ_p, default 1.0 */
     eaw_mode mode;        /* default EAW_MODE_LITERAL in the library */
     eaw_isa isa;          /* default EAW_ISA_AUTO */
-    int threads;          /* 0 = OpenMP default */
+    int threads;          /* 0 = OpenMP default, but one thread per EAW_PIXELS_PER_THREAD
+                             pixels at most (small frames) */
     /* EAW_MODE_AUTO only (auto.c); 0 = chosen automatically (the defaults in eawdenoise(1)). */
     int levels_auto;         /* 1: stop early when a level changes less than the noise floor;
                                 levels is then the maximum */
@@ -101,6 +102,9 @@ typedef struct eaw_params {
 } eaw_params;
 
 void eaw_params_default(eaw_params *p);
+
+/* With threads 0, eaw_filter uses at most one thread per this many pixels. */
+#define EAW_PIXELS_PER_THREAD 16384
 
 /* One frame to filter: planar float32 rows, width*height each, row-major.
  * color is required; every other plane set is optional (all three NULL = absent). */
@@ -121,6 +125,7 @@ typedef struct eaw_frame {
 /* What a run did, for -v and --json. */
 typedef struct eaw_report {
     eaw_isa isa_used;
+    int threads_used; /* after the small-frame rule of eaw_params.threads */
     int levels_run;
     long long nonfinite_in; /* colour samples that were NaN or Inf on input */
     double seconds_filter;
