@@ -832,8 +832,18 @@ static exr_result_t copy_attrs(exr_context_t ctx, int pi, exr_const_context_t sc
     return EXR_ERR_SUCCESS;
 }
 
+/* A compressed chunk that is ready before the chunks above it are written. */
+typedef struct pending_chunk {
+    void *buf; /* malloc'd copy of the chunk's bytes */
+    uint64_t bytes;
+    int y;
+} pending_chunk;
+
 /* Chunks compress in parallel, each thread with its own pipeline, and are written in order:
- * OpenEXRCore writes INCREASING_Y chunks only in sequence (DESIGN). */
+ * OpenEXRCore writes INCREASING_Y chunks only in sequence (DESIGN). No thread waits for its
+ * turn (an ordered loop spun ~25 % of the write's CPU away, and stalled on any preemption):
+ * the thread that finishes the next chunk to write writes it and every later one that is ready;
+ * a chunk finished early is copied aside for it. */
 static exr_result_t encode_part(exr_context_t ctx, int pi, const eaw_part *p, int nthreads,
                                 int compression, int zip_level)
 {
@@ -857,6 +867,12 @@ static exr_result_t encode_part(exr_context_t ctx, int pi, const eaw_part *p, in
     const size_t W = (size_t)p->width;
     exr_result_t first = EXR_ERR_SUCCESS;
     int failed = 0;
+    long next = 0; /* the next chunk to write */
+    pending_chunk *pend = calloc((size_t)(nchunks > 0 ? nchunks : 1), sizeof *pend);
+    if (!pend) {
+        free(map);
+        return EXR_ERR_OUT_OF_MEMORY;
+    }
 
 #pragma omp parallel num_threads(nthreads)
     {
@@ -871,7 +887,7 @@ static exr_result_t encode_part(exr_context_t ctx, int pi, const eaw_part *p, in
 #pragma omp atomic write
             failed = 1;
         }
-#pragma omp for ordered schedule(static, 1)
+#pragma omp for schedule(dynamic, 1)
         for (long k = 0; k < nchunks; k++) {
             exr_result_t lrv = EXR_ERR_SUCCESS;
             exr_chunk_info_t ci = {0};
@@ -936,12 +952,31 @@ static exr_result_t encode_part(exr_context_t ctx, int pi, const eaw_part *p, in
                     }
                 }
             }
-#pragma omp ordered
+#pragma omp critical(eaw_exr_encode_write)
             {
 #pragma omp atomic read
                 stop = failed;
-                if (!stop && lrv == EXR_ERR_SUCCESS)
+                if (stop) {
+                    /* nothing more is written */
+                } else if (lrv == EXR_ERR_SUCCESS && k == next) {
                     lrv = exr_write_scanline_chunk(ctx, pi, ci.start_y, wbuf, wbytes);
+                    for (next++; lrv == EXR_ERR_SUCCESS && next < nchunks && pend[next].buf;
+                         next++) {
+                        lrv = exr_write_scanline_chunk(ctx, pi, pend[next].y, pend[next].buf,
+                                                       pend[next].bytes);
+                        free(pend[next].buf);
+                        pend[next].buf = NULL;
+                    }
+                } else if (lrv == EXR_ERR_SUCCESS) {
+                    pend[k].buf = malloc(wbytes ? (size_t)wbytes : 1);
+                    if (pend[k].buf) {
+                        memcpy(pend[k].buf, wbuf, (size_t)wbytes);
+                        pend[k].bytes = wbytes;
+                        pend[k].y = ci.start_y;
+                    } else {
+                        lrv = EXR_ERR_OUT_OF_MEMORY;
+                    }
+                }
                 if (!stop && lrv != EXR_ERR_SUCCESS) {
                     first = lrv;
 #pragma omp atomic write
@@ -954,7 +989,11 @@ static exr_result_t encode_part(exr_context_t ctx, int pi, const eaw_part *p, in
         free(z.scratch);
         free(zout);
     }
+    for (long k = 0; k < nchunks; k++) /* left by a failure */
+        free(pend[k].buf);
+    free(pend);
     free(map);
+    if (first == EXR_ERR_SUCCESS && next != nchunks) first = EXR_ERR_UNKNOWN;
     return first;
 }
 
