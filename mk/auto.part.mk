@@ -21,5 +21,7 @@ bench-auto: $(BENCH_AUTO) | testdata
 AUTO_KERNEL_FLAGS = -fno-math-errno -fno-trapping-math -fno-signed-zeros -ffinite-math-only
 $(BUILD)/obj/auto_kernel.o $(BUILD)/obj/auto_kernel_avx2.o $(BUILD)/obj/auto_kernel_avx512.o: \
     CFLAGS_BASE += $(AUTO_KERNEL_FLAGS)
-# sqrtf inline (no errno to set) in the set-up loops; these files keep IEEE semantics otherwise.
-$(BUILD)/obj/auto.o $(BUILD)/obj/auto_estimate.o: CFLAGS_BASE += -fno-math-errno
+# sqrtf inline (no errno to set) in the set-up loops, and no trapping math: with it GCC sinks the
+# float work of a select into a branch and the set-up loops do not vectorise. Values are IEEE as
+# before (neither flag changes a result; nothing reads the exception flags).
+$(BUILD)/obj/auto.o $(BUILD)/obj/auto_estimate.o: CFLAGS_BASE += -fno-math-errno -fno-trapping-math

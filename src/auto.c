@@ -328,11 +328,13 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
 #pragma omp simd
                 for (int x = 0; x < w; x++) {
                     int b = bgr[x];
-                    float a0 = b ? 1.0f : eaw_demod_factor(a0r[x]);
-                    float a1 = b ? 1.0f : eaw_demod_factor(a1r[x]);
-                    float a2 = b ? 1.0f : eaw_demod_factor(a2r[x]);
+                    float r0 = a0r[x], r1 = a1r[x], r2 = a2r[x]; /* loaded either way */
+                    float a0 = b ? 1.0f : eaw_demod_factor(r0);
+                    float a1 = b ? 1.0f : eaw_demod_factor(r1);
+                    float a2 = b ? 1.0f : eaw_demod_factor(r2);
                     float lf = eaw_luma(a0, a1, a2), v = fvr[x];
-                    var[x] = vr[x] > 0 && finite_f(v) && v > 0 ? v / (lf * lf) : 0.0f;
+                    float q = v / (lf * lf);
+                    var[x] = (vr[x] > 0) & finite_f(v) & (v > 0) ? q : 0.0f;
                 }
             }
             /* The sums apart: reductions in the loops above stop them vectorising. */
@@ -583,33 +585,49 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         return res;
     }
 
-    /* Fixed pixels, and pixels to repair that no level reached, keep their input colour. */
+    /* Fixed pixels, and pixels to repair that no level reached, keep their input colour. Both
+     * sides of each select are loaded unconditionally, or the loops do not vectorise; without
+     * albedo the factor is read from a row of ones (eaw_demod_factor(1) = 1). */
+    float *ones = malloc((size_t)w * sizeof *ones);
+    if (!ones) {
+        free(gcopy);
+        free(mem);
+        free(bytes);
+        free(order);
+        return EAW_ERR_NOMEM;
+    }
+    for (int x = 0; x < w; x++)
+        ones[x] = 1.0f;
 #pragma omp parallel for num_threads(threads) schedule(static)
     for (int y = 0; y < h; y++) {
         const size_t o = (size_t)y * w;
         for (int c = 0; c < 3; c++) {
             const float *col = frame->color[c] + o, *ir = ia[c] + o;
-            const float *em = emi ? emi[c] + o : NULL;
+            const float *em = emi ? emi[c] + o : NULL, *ar = alb ? alb[c] + o : ones;
             const unsigned char *bgr = bg + o;
-            float *fr = vb + o; /* free now: the factors of this row and channel */
-            for (int x = 0; x < w; x++)
-                fr[x] = alb && !bgr[x] ? eaw_demod_factor(alb[c][o + (size_t)x]) : 1.0f;
             const float *vr = valid + o;
             const unsigned char *fxr = fixed + o, *dn = done + o;
             float *dst = out[c] + o;
             if (em) {
 #pragma omp simd
                 for (int x = 0; x < w; x++) {
-                    float e = finite_f(em[x]) ? em[x] : 0.0f;
-                    dst[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? col[x] : ir[x] * fr[x] + e;
+                    float r = ar[x], ex = em[x], cv = col[x];
+                    float f = bgr[x] ? 1.0f : eaw_demod_factor(r);
+                    float e = finite_f(ex) ? ex : 0.0f, fv = ir[x] * f + e;
+                    dst[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv : fv;
                 }
             } else {
 #pragma omp simd
-                for (int x = 0; x < w; x++)
-                    dst[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? col[x] : ir[x] * fr[x];
+                for (int x = 0; x < w; x++) {
+                    float r = ar[x], cv = col[x];
+                    float f = bgr[x] ? 1.0f : eaw_demod_factor(r);
+                    float fv = ir[x] * f;
+                    dst[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv : fv;
+                }
             }
         }
     }
+    free(ones);
     double t1 = now_s();
 
     if (report) {
