@@ -261,11 +261,11 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
      * handled as background: untouched, and nobody's neighbour. */
     const float *fv = frame->variance;
     const int need_lum = params->levels_auto || !fv;
-    long long nbg = 0, nbadg = 0, lcount = 0, nonfinite = 0, nalpha0 = 0;
+    long long nbg = 0, nbadg = 0, lcount = 0, nonfinite = 0, nalpha0 = 0, nrep0 = 0;
     double lsum = 0;
     int nomem = 0, vany = 0;
 #pragma omp parallel num_threads(threads)                                                          \
-    reduction(+ : nbg, lsum, lcount, nbadg, nonfinite, nalpha0) reduction(| : nomem, vany)
+    reduction(+ : nbg, lsum, lcount, nbadg, nonfinite, nalpha0, nrep0) reduction(| : nomem, vany)
     {
         float *zrow = calloc((size_t)w, sizeof *zrow), *orow = malloc((size_t)w * sizeof *orow);
         float *lrow = malloc((size_t)w * sizeof *lrow);
@@ -338,7 +338,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
                 }
             }
             /* The sums apart: reductions in the loops above stop them vectorising. */
-            int rbg = 0, rbad = 0, rcount = 0, rnf = 0, rany = 0, ra0 = 0;
+            int rbg = 0, rbad = 0, rcount = 0, rnf = 0, rany = 0, ra0 = 0, rrep = 0;
             float rsum = 0;
             for (int x = 0; x < w; x++) {
                 rbg += bgr[x];
@@ -348,6 +348,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
                 rnf += !finite_f(c0r[x]) + !finite_f(c1r[x]) + !finite_f(c2r[x]);
                 rany |= vr[x] > 0 && fvr[x] > 0 && finite_f(fvr[x]);
                 ra0 += amr[x] == 0 && !(bmr[x] != 0); /* reported apart from the background */
+                rrep += !(vr[x] > 0) && !fxr[x];      /* to repair: the sweep below keeps them */
             }
             memset(dn, 0, (size_t)w);
             nbg += rbg;
@@ -357,6 +358,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
             nonfinite += rnf;
             vany |= rany;
             nalpha0 += ra0;
+            nrep0 += rrep;
         }
         free(zrow);
         free(orow);
@@ -402,10 +404,17 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         for (size_t i = 0; i < n; i++)
             lum[i] = eaw_luma(ia[0][i], ia[1][i], ia[2][i]);
     }
+    /* 1 / f^2 is kept only where it is read later: by the moments estimator (just below), the
+     * reference levels and the repair. Otherwise the fixed-pixel sweep turns the raw footprint
+     * into β in place (the same values: eaw_auto_ipfoot, then β from it). */
+    const int est = params->variance_estimator ? params->variance_estimator : 1;
+    const int ip_now = vsrc != 1 && est == 1, keep_ip = !kernel || nrep0 > 0;
     float ffoot = 0;
-    if (pos) ffoot = eaw_auto_footprint(pos, valid, w, h, threads, ipfoot);
+    if (pos)
+        ffoot = ip_now ? eaw_auto_footprint(pos, valid, w, h, threads, ipfoot)
+                       : eaw_auto_footprint_raw(pos, valid, w, h, threads, ipfoot);
+    if (!keep_ip) beta = ipfoot;
     if (vsrc != 1) {
-        int est = params->variance_estimator ? params->variance_estimator : 1;
         vsrc = est == 1 ? 2 : 3;
         if (est == 1)
             eaw_auto_var_moments(lum, valid, nrm, pos, ipfoot, w, h, threads, va);
@@ -466,7 +475,15 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
                     a = !fxr[x];
                 active[(size_t)y * ntile + t] = a;
             }
-            if (pos) {
+            if (pos && !ip_now) {
+                float *ip = ipfoot + o, *br = beta + o;
+#pragma omp simd
+                for (int x = 0; x < w; x++) {
+                    float v = eaw_auto_ipfoot(ip[x], ffoot);
+                    ip[x] = v;
+                    br[x] = bs * sqrtf(v);
+                }
+            } else if (pos) {
                 const float *ip = ipfoot + o;
                 float *br = beta + o;
 #pragma omp simd

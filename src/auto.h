@@ -63,6 +63,20 @@ void eaw_auto_var_mad(const float *lum, const float *valid, int width, int heigh
 float eaw_auto_footprint(const float *const position[3], const float *valid, int width, int height,
                          int threads, float *ipfoot);
 
+/* The same in two steps: the raw footprint of each pixel (-1 = none) into foot, returning the
+ * median, then eaw_auto_ipfoot per pixel (so a later sweep can do the second step). */
+float eaw_auto_footprint_raw(const float *const position[3], const float *valid, int width,
+                             int height, int threads, float *foot);
+
+/* 1 / f^2 of a raw footprint f against the median med: a pixel whose neighbours sit on the
+ * same spot (or that has none) takes the median, since a zero footprint would make every other
+ * surface point infinitely far. */
+static inline float eaw_auto_ipfoot(float f, float med)
+{
+    if (!(f > 1e-3f * med)) f = med;
+    return f > 0 ? 1.0f / (f * f) : 0.0f;
+}
+
 /* Median of v[0..n) (reorders v); 0 for n = 0. */
 float eaw_auto_median(float *v, size_t n);
 

@@ -104,6 +104,17 @@ float eaw_auto_footprint(const float *const position[3], const float *valid, int
                          int threads, float *ipfoot)
 {
     const size_t n = (size_t)width * (size_t)height;
+    float med = eaw_auto_footprint_raw(position, valid, width, height, threads, ipfoot);
+#pragma omp parallel for simd num_threads(threads) schedule(static)
+    for (size_t i = 0; i < n; i++)
+        ipfoot[i] = eaw_auto_ipfoot(ipfoot[i], med);
+    return med;
+}
+
+float eaw_auto_footprint_raw(const float *const position[3], const float *valid, int width,
+                             int height, int threads, float *ipfoot)
+{
+    const size_t n = (size_t)width * (size_t)height;
     /* First the raw footprint (-1 = none), then the median, then the clamped inverse square. */
 #pragma omp parallel for num_threads(threads) schedule(static)
     for (int y = 0; y < height; y++) {
@@ -147,15 +158,6 @@ float eaw_auto_footprint(const float *const position[3], const float *valid, int
             if (ipfoot[i] > 0) tmp[m++] = ipfoot[i];
         med = eaw_auto_median(tmp, m);
         free(tmp);
-    }
-    /* A pixel whose neighbours sit on the same spot (or that has none) takes the median: a zero
-     * footprint would make every other surface point infinitely far. */
-    float lo = 1e-3f * med;
-#pragma omp parallel for num_threads(threads) schedule(static)
-    for (size_t i = 0; i < n; i++) {
-        float f = ipfoot[i];
-        if (!(f > lo)) f = med;
-        ipfoot[i] = f > 0 ? 1.0f / (f * f) : 0.0f;
     }
     return med;
 }
