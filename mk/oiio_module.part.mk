@@ -16,14 +16,10 @@ $(MODULE): $(MOD_OBJ) $(MOD_DEPS)
 	$(CXX) -shared -Wl,-z,defs -Wl,-Bsymbolic -o $@ $^ $(LDLIBS_CXX) -lm -fopenmp $(SANFLAGS) \
 	    $(LDFLAGS)
 
-# The install directory is compiled in; the stamp changes (and oiio_module.o is rebuilt) only
-# when PREFIX or LIBDIR do.
+# The install directory is compiled in as the last place to look (after the program's own
+# directory and BINDIR/../lib/eaw). It does not force a rebuild when PREFIX changes: the suite's
+# `make install PREFIX=...` must not relink a tree built with other flags (SANITIZE=1).
 $(BUILD)/obj/oiio_module.o: CFLAGS_BASE += -DEAW_MODULE_DIR='"$(MODULE_DIR)"'
-$(BUILD)/obj/oiio_module.o: $(BUILD)/obj/module_dir.stamp
-$(BUILD)/obj/module_dir.stamp: FORCE | $(BUILD)/obj
-	@echo '$(MODULE_DIR)' | cmp -s - $@ || echo '$(MODULE_DIR)' >$@
-.PHONY: FORCE
-FORCE:
 
 .PHONY: install-module uninstall-module
 install: install-module
