@@ -464,11 +464,25 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
             if (g) eaw_auto_blur3_row(va, w, h, y, g + w, g);
             float *vr = valid + o, *var = va + o;
             unsigned char *fxr = fixed + o;
-            for (int x = 0; x < w; x++) {
-                if (g && vr[x] > 0 && g[x] == 0) vr[x] = 0, fxr[x] = 1, nfree++;
-                if (!(vr[x] > 0) && var[x] != 0) var[x] = 0;
-                nrep += !(vr[x] > 0) && !fxr[x];
+            int rfree = 0, rrep = 0;
+            if (g) {
+#pragma omp simd reduction(+ : rfree)
+                for (int x = 0; x < w; x++) {
+                    int z = (vr[x] > 0) & (g[x] == 0);
+                    float v = vr[x];
+                    vr[x] = z ? 0.0f : v;
+                    fxr[x] = (unsigned char)(fxr[x] | z);
+                    rfree += z;
+                }
             }
+            /* va is written only where it changes (other rows' blurs read it). */
+            for (int x = 0; x < w; x++)
+                if (!(vr[x] > 0) && var[x] != 0) var[x] = 0;
+#pragma omp simd reduction(+ : rrep)
+            for (int x = 0; x < w; x++)
+                rrep += !(vr[x] > 0) & !fxr[x];
+            nfree += rfree;
+            nrep += rrep;
             for (int t = 0; t < ntile; t++) {
                 unsigned char a = 0;
                 for (int x = t * EAW_AUTO_TILE; x < (t + 1) * EAW_AUTO_TILE && x < w && !a; x++)
