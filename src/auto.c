@@ -143,13 +143,15 @@ static long long run_level(const eaw_auto_level *L, eaw_auto_row_fn row, int *or
 #pragma omp parallel num_threads(threads) reduction(+ : skipped) reduction(| : nomem)
     {
         eaw_ring ring = eaw_ring_new(L->w);
-        nomem = ring.w == NULL;
+        eaw_auto_arows arows = eaw_auto_arows_new(L->w);
+        nomem = ring.w == NULL || arows.buf == NULL;
         unsigned csr = eaw_fp_enter();
 #pragma omp for schedule(static)
         for (int i = 0; i < L->h; i++)
-            if (ring.w) skipped += row(L, order[i], &ring);
+            if (!nomem) skipped += row(L, order[i], &ring, &arows);
         eaw_fp_leave(csr);
         free(ring.w);
+        free(arows.buf);
     }
     return nomem ? -1 : skipped;
 }
@@ -214,15 +216,12 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         return EAW_ERR_ARG;
     eaw_isa isa_used;
     eaw_auto_row_fn kernel = pick_kernel(params->isa, &isa_used);
-    eaw_auto_alpha_fn alphafn = isa_used == EAW_ISA_AVX512 ? eaw_auto_alpha_avx512
-                                : isa_used == EAW_ISA_AVX2 ? eaw_auto_alpha_avx2
-                                                           : eaw_auto_alpha_scalar;
     double t0 = now_s();
 
-    /* 13 planes (14 with levels_auto): first touching fresh pages costs a page fault per 4 KiB
-     * (~2k per plane at 1080p), so the demodulation factors are recomputed rather than kept,
-     * and planes not live at the same time are shared. */
-    const size_t NF = params->levels_auto ? 14 : 13;
+    /* 11 planes (12 with levels_auto): first touching fresh memory costs (page faults, page
+     * clearing), so the demodulation factors are recomputed rather than kept, α is computed
+     * per row inside the level kernel, and planes not live at the same time are shared. */
+    const size_t NF = params->levels_auto ? 12 : 11;
     const int ntile = (w + EAW_AUTO_TILE - 1) / EAW_AUTO_TILE;
     float *mem = alloc_planes(NF * n * sizeof(float));
     unsigned char *bytes = alloc_planes(3 * n + (size_t)ntile * h);
@@ -234,10 +233,10 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         return EAW_ERR_NOMEM;
     }
     float *ia[3] = {mem, mem + n, mem + 2 * n}, *ib[3] = {mem + 3 * n, mem + 4 * n, mem + 5 * n};
-    float *va = mem + 6 * n, *vb = mem + 7 * n, *valid = mem + 8 * n, *den = mem + 9 * n;
-    float *ipfoot = mem + 10 * n, *alpha = mem + 11 * n, *beta = mem + 12 * n;
+    float *va = mem + 6 * n, *vb = mem + 7 * n, *valid = mem + 8 * n;
+    float *ipfoot = mem + 9 * n, *beta = mem + 10 * n;
     /* The luminance is needed by the estimators (before level 0 writes ib) and by levels_auto. */
-    float *lum = params->levels_auto ? mem + 13 * n : ib[1];
+    float *lum = params->levels_auto ? mem + 11 * n : ib[1];
     unsigned char *fixed = bytes, *bg = bytes + n, *done = bytes + 2 * n, *active = bytes + 3 * n;
 
     /* Which terms run: an absent or (with skips) constant AOV is not evaluated. */
@@ -442,9 +441,9 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
      * measured noise-free pixel (an emitter, mostly) keeps its value and is nobody's neighbour:
      * next to a noisy surface it would be accepted by that surface's wide luminance tolerance
      * and bleed. The skip is in not computing it (tile skip below). Then the kernel's invariant:
-     * no variance where ok is 0 (so g3x3 needs only den). Pixels to repair (colour not finite,
-     * guides finite) are the ones neither ok nor fixed. In the same sweep: β (below). The
-     * 3x3 blur of va is taken row by row as the sweep needs it; the sweep's writes to va leave
+     * no variance where ok is 0 (so g3x3 of var needs only that of ok). Pixels to repair (colour
+     * not finite, guides finite) are the ones neither ok nor fixed. In the same sweep: β (below).
+     * The 3x3 blur of va is taken row by row as the sweep needs it; the sweep's writes to va leave
      * its values as they were where the blur is taken (vsrc 1: va is already 0, and >= 0, where
      * ok is 0 or its blur is 0), so no row's blur sees another row's update.
      * β = sqrt(log2 e) / (k_p f), the position scale of auto_kernel.h. */
@@ -531,7 +530,6 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     L.w = w;
     L.h = h;
     L.ok = valid;
-    L.a = alpha;
     L.b = beta;
     L.kn = log2e / (sn * sn);
     L.ipfoot = ipfoot;
@@ -557,10 +555,6 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     int run = 0;
     eaw_result res = EAW_OK;
     for (int lv = 0; lv < params->levels; lv++) {
-        if (alphafn(va, den, valid, lv == 0, w, h, sl, eps, threads, alpha) < 0) {
-            res = EAW_ERR_NOMEM;
-            break;
-        }
         L.s = 1LL << lv;
         L.kps = 1.0f / ((float)L.s * (float)L.s);
         for (int c = 0; c < 3; c++) {

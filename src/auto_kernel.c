@@ -6,7 +6,6 @@
 
 #include "vec_scalar.h"
 #define ROW_FN eaw_auto_row_scalar
-#define ALPHA_FN eaw_auto_alpha_scalar
 #define EAW_AUTO_KERNEL_IMPL
 #include "auto_kernel.h"
 

@@ -27,46 +27,52 @@ typedef struct eaw_auto_level {
     const float *c[3];        /* demodulated colour of this level (finite) */
     const float *var;         /* its luminance variance (finite; 0 where ok is 0) */
     const float *ok;          /* 1 = filtered and a neighbour, 0 = neither */
-    const float *a;           /* α per pixel (0 where ok is 0) */
     const float *b;           /* β per pixel, read only with the position term */
     const float *n[3], *p[3]; /* guide planes (finite); NULL = term off */
     float kn, kps;
     int want_var;                     /* 0: ovar is not written (the last level) */
     const unsigned char *tile_active; /* per row, per EAW_AUTO_TILE pixels; NULL = all active */
-    /* The quantities α and β are made of, for the reference loop (auto_reference.c). */
+    /* The quantities α and β are made of: sl and eps also for the row kernels' α, the rest for
+     * the reference loop (auto_reference.c). */
     const float *ipfoot; /* 1 / f^2 */
     float sl, eps, sn, kp;
     float *o[3];
     float *ovar;
 } eaw_auto_level;
 
+/* A thread's rows of α for one level: α is computed row by row as the row kernel reaches it
+ * (from var and ok, see the α pass below), kept in 5 slots keyed by image row (a row's taps
+ * read rows y, y+s, y+2s; a refill at a block start two more). Instead of a pass and two planes
+ * per level: the same values. */
+typedef struct eaw_auto_arows {
+    float *buf;       /* 5 rows of w floats, then 3 w + 2 of scratch; NULL when out of memory */
+    long long row[5]; /* image row held by each slot, -1 = none */
+} eaw_auto_arows;
+
+static inline eaw_auto_arows eaw_auto_arows_new(long long w)
+{
+    eaw_auto_arows a = {malloc((size_t)(8 * w + 2) * sizeof(float)), {-1, -1, -1, -1, -1}};
+    return a;
+}
+
 /* Filters row y of one level with this thread's ring of forward weights (eaw_ring of
- * atrous_internal.h, rows of one level in any order; fastest in the interleaved order);
- * returns how many EAW_AUTO_TILE segments of the row were passed through untouched. */
-typedef long long (*eaw_auto_row_fn)(const eaw_auto_level *L, int y, eaw_ring *ring);
-long long eaw_auto_row_scalar(const eaw_auto_level *L, int y, eaw_ring *ring);
-long long eaw_auto_row_avx2(const eaw_auto_level *L, int y, eaw_ring *ring);
-long long eaw_auto_row_avx512(const eaw_auto_level *L, int y, eaw_ring *ring);
+ * atrous_internal.h, rows of one level in any order; fastest in the interleaved order) and
+ * its α rows (a fresh set per level); returns how many EAW_AUTO_TILE segments of the row were
+ * passed through untouched. */
+typedef long long (*eaw_auto_row_fn)(const eaw_auto_level *L, int y, eaw_ring *ring,
+                                     eaw_auto_arows *A);
+long long eaw_auto_row_scalar(const eaw_auto_level *L, int y, eaw_ring *ring, eaw_auto_arows *A);
+long long eaw_auto_row_avx2(const eaw_auto_level *L, int y, eaw_ring *ring, eaw_auto_arows *A);
+long long eaw_auto_row_avx512(const eaw_auto_level *L, int y, eaw_ring *ring, eaw_auto_arows *A);
 
 /* The same level by the formulas above in double, 25 taps per pixel with exp(), no symmetry or
  * vectors: the oracle the row kernels are tested against (EAW_ISA_REFERENCE in auto mode).
  * g3x3 is recomputed here from var and ok, α and β from ipfoot and the sigmas. */
 void eaw_auto_level_reference(const eaw_auto_level *L, int threads);
 
-/* Per level, before the rows: a = α from g3x3(var) / den, 0 where ok is 0, with den = g3x3(ok)
- * where ok is 1 and 0 where it is 0 (g3x3: the binomial 3x3 blur (1/4, 1/2, 1/4)^2, taps
- * outside the image dropped, so var / den is the blur over ok pixels renormalised: var is 0
- * where ok is 0). With make_den (the first level) den is computed from ok and stored on the
- * way; otherwise it is read (and ok is not). One per ISA, like the rows; returns -1 when out
- * of memory. */
-typedef int (*eaw_auto_alpha_fn)(const float *var, float *den, const float *ok, int make_den, int w,
-                                 int h, float sl, float eps, int threads, float *a);
-int eaw_auto_alpha_scalar(const float *var, float *den, const float *ok, int make_den, int w, int h,
-                          float sl, float eps, int threads, float *a);
-int eaw_auto_alpha_avx2(const float *var, float *den, const float *ok, int make_den, int w, int h,
-                        float sl, float eps, int threads, float *a);
-int eaw_auto_alpha_avx512(const float *var, float *den, const float *ok, int make_den, int w, int h,
-                          float sl, float eps, int threads, float *a);
+/* α of a row, computed by the row kernels: α = 0 where ok is 0, else from g3x3(var) / den with
+ * den = g3x3(ok) (g3x3: the binomial 3x3 blur (1/4, 1/2, 1/4)^2, taps outside the image
+ * dropped, so var / den is the blur over ok pixels renormalised: var is 0 where ok is 0). */
 
 /* Row y of g3x3(src), unnormalised, into dst[0..w), through the caller's buffer v of w + 2
  * floats (auto_kernel.c; for passes that use the blur of a row at once). */
@@ -108,39 +114,45 @@ static ALWAYS_INLINE void ak_blur_row(const float *src, int w, int h, int y, flo
         dst[x] = 0.25f * v[x] + 0.5f * v[x + 1] + 0.25f * v[x + 2];
 }
 
-int ALPHA_FN(const float *var, float *den, const float *ok, int make_den, int w, int h, float sl,
-             float eps, int threads, float *a)
+/* Row y of α into ar, through scratch (3 w + 2 floats): den masked by ok, then α (above). */
+static void ak_alpha_row(const eaw_auto_level *L, long long y, float *scratch, float *ar)
 {
-    const float log2e = 1.44269504f;
-    int nomem = 0;
-#pragma omp parallel num_threads(threads) reduction(| : nomem)
-    {
-        float *v = malloc((size_t)(2 * w + 2) * sizeof *v);
-        nomem = v == NULL;
-#pragma omp for schedule(static)
-        for (int y = 0; y < h; y++) {
-            if (!v) continue;
-            float *g = v + w + 2;
-            const size_t o = (size_t)y * w;
-            float *e = den + o, *ar = a + o;
-            if (make_den) {
-                const float *k = ok + o;
-                ak_blur_row(ok, w, h, y, v, g);
-                AK_SIMD
-                for (int x = 0; x < w; x++)
-                    e[x] = k[x] > 0 ? g[x] : 0.0f;
-            }
-            ak_blur_row(var, w, h, y, v, g);
-            /* den >= 1/4 at an ok pixel (its own tap), 0 elsewhere. */
+    const float log2e = 1.44269504f, sl = L->sl, eps = L->eps;
+    const int w = L->w, h = L->h;
+    float *v = scratch, *g = v + w + 2, *e = g + w;
+    const float *k = L->ok + (size_t)y * w;
+    ak_blur_row(L->ok, w, h, (int)y, v, e);
+    AK_SIMD
+    for (int x = 0; x < w; x++)
+        e[x] = k[x] > 0 ? e[x] : 0.0f;
+    ak_blur_row(L->var, w, h, (int)y, v, g);
+    /* den >= 1/4 at an ok pixel (its own tap), 0 elsewhere. */
 #pragma omp simd
-            for (int x = 0; x < w; x++) {
-                float d = e[x] > 0 ? e[x] : 1.0f;
-                ar[x] = e[x] > 0 ? sqrtf(log2e / (sl * sqrtf(g[x] / d) + eps)) : 0.0f;
-            }
-        }
-        free(v);
+    for (int x = 0; x < w; x++) {
+        float d = e[x] > 0 ? e[x] : 1.0f;
+        ar[x] = e[x] > 0 ? sqrtf(log2e / (sl * sqrtf(g[x] / d) + eps)) : 0.0f;
     }
-    return nomem ? -1 : 0;
+}
+
+/* The α row of image row y from this thread's slots, computed when missing; the slot it takes
+ * is never one of rows y0, y0 + s, y0 + 2s (those a row's taps read at once). */
+static const float *ak_arow(const eaw_auto_level *L, eaw_auto_arows *A, long long y, long long y0)
+{
+    const long long s = L->s;
+    const size_t w = (size_t)L->w;
+    int vic = -1;
+    for (int i = 0; i < 5; i++)
+        if (A->row[i] == y) return A->buf + (size_t)i * w;
+    for (int i = 0; i < 5 && vic < 0; i++)
+        if (A->row[i] < 0) vic = i;
+    for (int i = 0; i < 5 && vic < 0; i++) {
+        long long r = A->row[i];
+        if (r != y0 && r != y0 + s && r != y0 + 2 * s) vic = i;
+    }
+    float *ar = A->buf + (size_t)vic * w;
+    ak_alpha_row(L, y, A->buf + 5 * w, ar);
+    A->row[vic] = y;
+    return ar;
 }
 
 /* B3 spline weights h(dx, dy) = k(dx) k(dy) (Dammertz et al. 2010): centre, and log2 h. */
@@ -209,6 +221,7 @@ typedef struct akrow {
     int fok[3], bok[3];
     float *fw;          /* weight slot of row y */
     const float *bw[3]; /* weight slots of rows y, y-s, y-2s */
+    const float *ar[3]; /* α of rows y, y+s, y+2s (NULL below the image) */
     long long stride;
 } akrow;
 
@@ -232,7 +245,7 @@ static ALWAYS_INLINE void ak_centre(const akrow *R, akctr *C, long long x0, int 
         if (hp) C->p[ch] = AK_LD(L->p[ch], o, x0, part);
     }
     C->ok = AK_LD(L->ok, o, x0, part);
-    C->a = AK_LD(L->a, o, x0, part);
+    C->a = AK_LD(R->ar[0], 0, x0, part);
     C->var = AK_LD(L->var, o, x0, part);
     C->bk = V_SET1(0.0f);
     if (hp) C->bk = V_SET1(L->kps) * AK_LD(L->b, o, x0, part);
@@ -280,7 +293,7 @@ static ALWAYS_INLINE void ak_fwd(const akrow *R, akctr *C, long long x0, int k, 
     const vf dl = C->l - ak_lum(qc);
     const vf adl = V_MAX(dl, V_SET1(0.0f) - dl);
     vf t = V_SET1(ak_log2h[dy + 2][AK_FDX[k] + 2]);
-    t = V_FNMA(C->a * AK_LD(L->a, ro, qa, part), adl, t);
+    t = V_FNMA(C->a * AK_LD(R->ar[dy], 0, qa, part), adl, t);
     if (hn) {
         for (int ch = 0; ch < 3; ch++)
             qn[ch] = AK_LD(L->n[ch], ro, qa, part);
@@ -369,8 +382,8 @@ __attribute__((noinline)) static void ak_border(const akrow *R, long long x0, in
     ak_finish(R, &C, x0, part0 ? R->w - x0 : VW, wv);
 }
 
-static void ak_rowinit(akrow *R, const eaw_auto_level *L, eaw_ring *G, long long y, int slot,
-                       const int slots[3])
+static void ak_rowinit(akrow *R, const eaw_auto_level *L, eaw_ring *G, eaw_auto_arows *A,
+                       long long y, int slot, const int slots[3])
 {
     R->L = L;
     R->s = L->s;
@@ -385,15 +398,17 @@ static void ak_rowinit(akrow *R, const eaw_auto_level *L, eaw_ring *G, long long
         R->fro[d] = R->fok[d] ? fy * L->w : 0;
         R->bro[d] = R->bok[d] ? by * L->w : 0;
         R->bw[d] = slots[d] >= 0 ? G->w + (size_t)slots[d] * G->slot + G->pad : NULL;
+        R->ar[d] = R->fok[d] ? ak_arow(L, A, fy, y) : NULL;
     }
     R->fw = G->w + (size_t)slot * G->slot + G->pad;
 }
 
-static void ak_refill(const eaw_auto_level *L, eaw_ring *G, long long y, int slot)
+static void ak_refill(const eaw_auto_level *L, eaw_ring *G, eaw_auto_arows *A, long long y,
+                      int slot)
 {
     const int none[3] = {-1, -1, -1};
     akrow R;
-    ak_rowinit(&R, L, G, y, slot, none);
+    ak_rowinit(&R, L, G, A, y, slot, none);
     for (long long x0 = 0; x0 < L->w; x0 += VW)
         ak_border(&R, x0, 0);
     G->row[slot] = y;
@@ -435,16 +450,16 @@ static ALWAYS_INLINE long long ak_row_body(const akrow *R, const int HN, const i
 }
 
 /* One instantiation per combination of guide terms, so the inner loop carries no flags. */
-long long ROW_FN(const eaw_auto_level *L, int y, eaw_ring *G)
+long long ROW_FN(const eaw_auto_level *L, int y, eaw_ring *G, eaw_auto_arows *A)
 {
     const long long s = L->s;
     int slots[3], need[3];
     eaw_ring_claim(G, y, s, slots, need);
     for (int d = 1; d < 3; d++)
-        if (need[d]) ak_refill(L, G, y - d * s, slots[d]);
+        if (need[d]) ak_refill(L, G, A, y - d * s, slots[d]);
     const int slot = slots[0];
     akrow R;
-    ak_rowinit(&R, L, G, y, slot, slots);
+    ak_rowinit(&R, L, G, A, y, slot, slots);
     G->row[slot] = y;
     const int HN = L->n[0] != NULL, HP = L->p[0] != NULL, WV = L->want_var != 0;
     switch (HN | HP << 1 | WV << 2) {

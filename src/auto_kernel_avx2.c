@@ -2,6 +2,5 @@
 #include "vec_avx2.h"
 
 #define ROW_FN eaw_auto_row_avx2
-#define ALPHA_FN eaw_auto_alpha_avx2
 #define EAW_AUTO_KERNEL_IMPL
 #include "auto_kernel.h"
