@@ -333,7 +333,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
                     float a2 = b ? 1.0f : eaw_demod_factor(r2);
                     float lf = eaw_luma(a0, a1, a2), v = fvr[x];
                     float q = v / (lf * lf);
-                    var[x] = (vr[x] > 0) & finite_f(v) & (v > 0) ? q : 0.0f;
+                    var[x] = ((vr[x] > 0) & finite_f(v) & (v > 0)) ? q : 0.0f;
                 }
             }
             /* The sums apart: reductions in the loops above stop them vectorising. */
