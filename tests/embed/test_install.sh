@@ -8,6 +8,10 @@ for f in lib/libeaw.a lib/libeaw.so lib/libeaw.so.0 include/eaw.h lib/pkgconfig/
     [ -e "$P/$f" ] || fail "not installed: $f"
 done
 objdump -p "$P/lib/libeaw.so" | grep -q 'SONAME *libeaw.so.0' || fail "no soname libeaw.so.0"
+# The OpenImageIO/OpenColorIO module: installed, and found by the installed program alone.
+[ -e "$P/lib/eaw/eaw-oiio.so" ] || fail "not installed: lib/eaw/eaw-oiio.so"
+EAW_OIIO_MODULE= "$P/bin/eawdenoise" "$ROOT/tests/data/blender34_4spp.exr" -o inst.png -q &&
+    [ -s inst.png ] || fail "the installed eawdenoise cannot write PNG (module not found)"
 export PKG_CONFIG_PATH=$P/lib/pkgconfig
 [ "$(pkg-config --modversion eaw)" = "$(sed -n 's/^#define EAW_VERSION_STRING "\(.*\)"/\1/p' "$ROOT/src/eaw.h")" ] ||
     fail "pkg-config --modversion eaw"
