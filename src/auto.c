@@ -27,7 +27,7 @@
  *   demodulation), or, when that is absent or zero everywhere (a 1-spp render), from local
  *   moments of the demodulated luminance or a tile-wise MAD of its finest wavelet detail.
  * - Each level i (step 2^i) weights a tap by h(q) exp(-|l(p)-l(q)| / sqrt(D(p) D(q))
- *   - |N(p)-N(q)|^2/σ_n^2 - |P(p)-P(q)|^2 / (k^2 4^i f(p) f(q))), D = σ_l sqrt(g3x3(Var)) + ε,
+ *   - |N(p)-N(q)|^2/σ_n^2 - |P(p)-P(q)|^2 / (k^2 2^i f(p) f(q))), D = σ_l sqrt(g3x3(Var)) + ε,
  *   f the pixel's world footprint (Schied et al. 2017, eq. 3-5, with Dammertz's position term
  *   made scale-free), and carries the variance as Var' = sum (h w)^2 Var(q) / (sum h w)^2.
  *   SVGF scales the luminance distance by p's deviation alone; the geometric mean of p's and
@@ -41,7 +41,8 @@
  *   fills) and black texels keep their value and are nobody's neighbour.
  * - Skips (reported): constant normal/position/albedo planes are not evaluated; 64-pixel row
  *   segments with nothing to filter are not computed at any level; levels_auto stops after a
- *   level that changed the luminance by less than EAW_AUTO_LEVEL_TAU of the input's noise power.
+ *   level whose change of the luminance (summed squares) is below EAW_AUTO_LEVEL_TAU times the
+ *   propagated variance of its output.
  * Deterministic for any thread count: every pixel is computed alone in a fixed order, and the
  * levels_auto sums are added row by row in order.
  */
@@ -156,6 +157,20 @@ static long long run_level(const eaw_auto_level *L, eaw_auto_row_fn row, int *or
     return nomem ? -1 : skipped;
 }
 
+/* The median of v over the pixels with ok > 0, on an even sample of at most ~4k of them (enough
+ * for a cap; it is taken at every level). */
+static float sampled_median(const float *v, const float *ok, size_t n)
+{
+    size_t m = 0, stride = n > 4096 ? n / 4096 : 1;
+    float *smp = malloc((n / stride + 1) * sizeof *smp);
+    if (!smp) return INFINITY; /* no cap */
+    for (size_t i = 0; i < n; i += stride)
+        if (ok[i] > 0) smp[m++] = v[i];
+    float med = eaw_auto_median(smp, m);
+    free(smp);
+    return med;
+}
+
 /* A pixel whose colour is not finite (its guides are) takes the level's ok neighbours, weighted
  * by h and the guide terms only (it has no luminance of its own), and stays nobody's neighbour;
  * with no ok neighbour at this step it keeps what it had (the kernel passed it through). */
@@ -185,7 +200,7 @@ static void repair(const eaw_auto_level *L, const size_t *idx, size_t nrep, unsi
                     if (L->p[0])
                         e += pow((double)L->p[c][p] - L->p[c][q], 2) *
                              sqrt((double)L->ipfoot[p] * L->ipfoot[q]) /
-                             ((double)L->kp * L->kp * (double)s * s);
+                             ((double)L->kp * L->kp * (double)s);
                 }
                 double wt = k[i] * k[j] * exp(-e);
                 sw += wt;
@@ -200,6 +215,87 @@ static void repair(const eaw_auto_level *L, const size_t *idx, size_t nrep, unsi
             done[p] = 1;
         }
     }
+}
+
+/* The firefly clamp (before level 0): a pixel whose demodulated luminance lies more than
+ * EAW_AUTO_CLAMP_K noise deviations above the mean of its 5x5 neighbours (binomial weights
+ * (1 4 6 4 1)/16 squared, ok pixels only, taps outside the image dropped, the pixel itself left
+ * out; the deviation is the square root of the neighbours' mean variance) is scaled down to
+ * that bound, colour and variance alike, keeping its chroma. A firefly's own variance, spread by
+ * g3x3, otherwise widens its neighbours' luminance tolerance, and the levels smear it into a
+ * blotch; the clamp trades that for a small loss of energy (figures in eawdenoise(1), AUTO
+ * MODE). One sweep takes the sums row by row into fac (the scale, 1 where nothing is clamped),
+ * a second applies it (also to lum when given), so every pixel sees the unclamped image and any
+ * thread count gives the same bits. va is 0 where ok is 0. */
+static int clamp_fireflies(float *const c[3], float *va, float *lum, const float *ok, int w, int h,
+                           int threads, float k, float *fac, long long *nclamped)
+{
+    static const float k5[5] = {1.0f / 16, 4.0f / 16, 6.0f / 16, 4.0f / 16, 1.0f / 16};
+    const float own = (6.0f / 16) * (6.0f / 16);
+    const size_t n = (size_t)w * (size_t)h;
+    long long nc = 0;
+    int nomem = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : nc) reduction(| : nomem)
+    {
+        float *buf = calloc(3 * (size_t)(w + 4), sizeof *buf);
+        nomem = buf == NULL;
+        float *vl = buf, *vv = buf ? buf + (w + 4) : NULL, *vo = buf ? buf + 2 * (w + 4) : NULL;
+#pragma omp for schedule(static)
+        for (int y = 0; y < h; y++) {
+            if (!buf) continue;
+            /* Down the columns (the pads at both ends stay 0). */
+            for (int x = 0; x < w; x++)
+                vl[x + 2] = vv[x + 2] = vo[x + 2] = 0;
+            for (int j = -2; j <= 2; j++) {
+                if (y + j < 0 || y + j >= h) continue;
+                const size_t o = (size_t)(y + j) * w;
+                const float g = k5[j + 2];
+                const float *c0 = c[0] + o, *c1 = c[1] + o, *c2 = c[2] + o, *okr = ok + o,
+                            *var = va + o;
+                float *pl = vl + 2, *pv = vv + 2, *po = vo + 2;
+#pragma omp simd
+                for (int x = 0; x < w; x++) {
+                    float q = okr[x] > 0 ? 1.0f : 0.0f;
+                    pl[x] += g * q * eaw_luma(c0[x], c1[x], c2[x]);
+                    pv[x] += g * var[x];
+                    po[x] += g * q;
+                }
+            }
+            /* Along the row, and the bound. */
+            const size_t o = (size_t)y * w;
+            for (int x = 0; x < w; x++) {
+                const size_t i = o + (size_t)x;
+                float sl = 0, sv = 0, so = 0;
+                for (int t = 0; t < 5; t++) {
+                    sl += k5[t] * vl[x + t];
+                    sv += k5[t] * vv[x + t];
+                    so += k5[t] * vo[x + t];
+                }
+                float f = 1.0f;
+                const float dn = so - own; /* the neighbours' weight */
+                if (ok[i] > 0 && dn > 1.0f / 32) {
+                    const float lp = eaw_luma(c[0][i], c[1][i], c[2][i]);
+                    const float mean = (sl - own * lp) / dn, var = (sv - own * va[i]) / dn;
+                    const float bound = mean + k * sqrtf(var > 0 ? var : 0.0f);
+                    if (lp > bound && bound > 0) f = bound / lp;
+                }
+                fac[i] = f;
+            }
+        }
+#pragma omp for schedule(static)
+        for (size_t i = 0; i < n; i++) {
+            const float f = fac[i];
+            if (f == 1.0f) continue;
+            for (int ch = 0; ch < 3; ch++)
+                c[ch][i] *= f;
+            va[i] *= f * f;
+            if (lum) lum[i] *= f;
+            nc++;
+        }
+        free(buf);
+    }
+    *nclamped = nc;
+    return nomem ? -1 : 0;
 }
 
 eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const eaw_params *params,
@@ -420,23 +516,6 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         else
             eaw_auto_var_mad(lum, valid, w, h, threads, va);
     }
-    /* The noise floor of levels_auto: the input's noise power, with each pixel's variance capped
-     * at 4x the median (lamp edges and fireflies carry variances 1e4x the rest at 4 spp and
-     * would make the floor meaningless; box scene: 1 level run instead of 5). */
-    double vsum0 = 0;
-    if (params->levels_auto) {
-        size_t m = 0, stride = n > 65536 ? n / 65536 : 1;
-        float *smp = malloc((n / stride + 1) * sizeof *smp);
-        if (smp) {
-            for (size_t i = 0; i < n; i += stride)
-                if (valid[i]) smp[m++] = va[i];
-            float med = eaw_auto_median(smp, m);
-            free(smp);
-            for (size_t i = 0; i < n; i++)
-                if (valid[i]) vsum0 += va[i] < 4 * med ? va[i] : 4 * med;
-        }
-    }
-
     /* Noise-free pixels: zero variance all around (only when the variance is measured). A
      * measured noise-free pixel (an emitter, mostly) keeps its value and is nobody's neighbour:
      * next to a noisy surface it would be accepted by that surface's wide luminance tolerance
@@ -520,6 +599,17 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         for (size_t i = 0; i < n; i++)
             if (!(valid[i] > 0) && !fixed[i]) repidx[nrep++] = i;
     }
+    /* vb is free until level 0; lum holds the input luminance only for levels_auto. */
+    long long nclamped = 0;
+    if (clamp_fireflies(ia, va, params->levels_auto ? lum : NULL, valid, w, h, threads,
+                        EAW_AUTO_CLAMP_K, vb, &nclamped) < 0) {
+        free(repidx);
+        free(gcopy);
+        free(mem);
+        free(bytes);
+        free(order);
+        return EAW_ERR_NOMEM;
+    }
 
     /* ε keeps the denominator positive where the variance is 0, relative to the image's level
      * so that the weight does not depend on the units of the colour. */
@@ -542,7 +632,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         L.n[c] = nrm ? nrm[c] : NULL;
         L.p[c] = pos ? pos[c] : NULL;
     }
-    float *rowsum = malloc((size_t)h * sizeof *rowsum);
+    double *rowsum = malloc(2 * (size_t)h * sizeof *rowsum);
     if (!rowsum) {
         free(repidx);
         free(gcopy);
@@ -556,7 +646,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     eaw_result res = EAW_OK;
     for (int lv = 0; lv < params->levels; lv++) {
         L.s = 1LL << lv;
-        L.kps = 1.0f / ((float)L.s * (float)L.s);
+        L.kps = 1.0f / (float)L.s; /* σ_p ∝ sqrt(step): EAW_AUTO_POS_SCALE in auto.h */
         for (int c = 0; c < 3; c++) {
             L.c[c] = ia[c];
             L.o[c] = ib[c];
@@ -581,23 +671,33 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         float *t = va;
         va = vb;
         vb = t;
-        /* levels_auto: the level's change of the luminance, row sums added in order. */
+        /* levels_auto: the level's change of the luminance against the noise left in its
+         * output (the propagated variance, each pixel's capped at 4x the level's median: lamp
+         * edges and fireflies carry 1e4x the rest), row sums added in order. A level that
+         * changes the image by less than the noise still in it has stopped smoothing; the old
+         * floor, a share of the input's noise power, stopped box 1 spp after 3 levels at +11.6%
+         * relMSE (bench figures in eawdenoise(1), AUTO MODE). */
         if (params->levels_auto && lv + 1 < params->levels) {
+            const float cap = 4 * sampled_median(va, valid, n);
 #pragma omp parallel for num_threads(threads) schedule(static)
             for (int y = 0; y < h; y++) {
-                double d = 0;
+                double d = 0, v = 0;
                 for (int x = 0; x < w; x++) {
                     size_t i = (size_t)y * w + x;
                     float l = eaw_luma(ia[0][i], ia[1][i], ia[2][i]);
-                    if (valid[i]) d += (double)(l - lum[i]) * (l - lum[i]);
+                    if (valid[i] > 0) {
+                        d += (double)(l - lum[i]) * (l - lum[i]);
+                        v += va[i] < cap ? va[i] : cap;
+                    }
                     lum[i] = l;
                 }
-                rowsum[y] = (float)d;
+                rowsum[y] = d;
+                rowsum[h + y] = v;
             }
-            double d = 0;
+            double d = 0, v = 0;
             for (int y = 0; y < h; y++)
-                d += rowsum[y];
-            if (d < EAW_AUTO_LEVEL_TAU * vsum0) break;
+                d += rowsum[y], v += rowsum[h + y];
+            if (d < EAW_AUTO_LEVEL_TAU * v) break;
         }
     }
     free(rowsum);

@@ -14,16 +14,20 @@ extern "C" {
  * figures are in eawdenoise(1), AUTO MODE). */
 #define EAW_AUTO_SIGMA_L 4.0f   /* σ_l, as in SVGF (Schied et al. 2017, sec. 4.3) */
 #define EAW_AUTO_SIGMA_N 0.5f   /* σ_n on |N(p)-N(q)| */
-#define EAW_AUTO_POS_SCALE 4.0f /* σ_p in units of step x pixel footprint */
+#define EAW_AUTO_POS_SCALE 4.0f /* σ_p in units of sqrt(step) x pixel footprint */
 /* The guide similarity of the local-moments variance window (auto_estimate.c): the filter's
  * defaults before the symmetric kernel, kept apart so the estimator is tuned on its own. */
 #define EAW_AUTO_MOMENTS_SIGMA_N 0.25f
 #define EAW_AUTO_MOMENTS_POS_SCALE 2.0f
+#define EAW_AUTO_CLAMP_K 3.0f /* firefly clamp: noise deviations above the 3x3 neighbours' mean */
 #define EAW_AUTO_ALBEDO_EPS 0.01f /* albedo floor of the demodulation */
 #define EAW_AUTO_TILE 64          /* pixels per row segment for the tile skip */
-#define EAW_AUTO_LEVEL_TAU                                                                         \
-    0.01 /* levels_auto: stop below this share of the input's noise power                          \
-          */
+/* levels_auto: stop after a level whose change of the luminance, summed over the image, is below
+ * this many times the summed (capped) propagated variance of its output. Bench, tracer scenes at
+ * 1/4/16 spp, at most 5 levels: 0.01 (the old floor, a share of the input's noise power) moved
+ * relMSE by +11.6% on box 1 spp; 1 and 2 move every case by < 1% except shadows 16 spp at 2
+ * (-1.3%); 1 keeps a margin. */
+#define EAW_AUTO_LEVEL_TAU 1.0
 
 /* Rec. 709 luminance, the ℓ of the variance-guided weight. */
 static inline float eaw_luma(float r, float g, float b)

@@ -12,12 +12,12 @@
  * The weight of a pair (p, q) at step s (auto.c explains the choices):
  *   w(p, q) = h(q - p) ok(p) ok(q) exp(-|l(p) - l(q)| / sqrt(D(p) D(q))
  *                                    - |N(p) - N(q)|^2 / σ_n^2
- *                                    - |P(p) - P(q)|^2 / (k_p^2 s^2 f(p) f(q)))
+ *                                    - |P(p) - P(q)|^2 / (k_p^2 s f(p) f(q)))
  *   D = σ_l sqrt(g3x3(Var l)) + ε,  f = the pixel's world footprint,  l = Rec. 709 luminance.
  * Both per-pixel scales enter as geometric means of p's and q's, so w(p, q) = w(q, p) and, as
  * in the literal fast path (atrous_kernel.h), each pair's weight is evaluated once. In base 2:
  *   w = 2^t,  t = log2 h - |dl| α(p) α(q) - kn |dN|^2 - kps β(p) β(q) |dP|^2
- *   α = sqrt(log2 e / D),  β = sqrt(log2 e) / (k_p f),  kn = log2 e / σ_n^2,  kps = 1 / s^2.
+ *   α = sqrt(log2 e / D),  β = sqrt(log2 e) / (k_p f),  kn = log2 e / σ_n^2,  kps = 1 / s.
  * Outputs: c' = Σ w c(q) / Σ w, Var' = Σ w^2 Var(q) / (Σ w)^2 (SVGF eq. 5); a pixel with
  * ok = 0 passes through (colour and variance) and is nobody's neighbour.
  */

@@ -67,7 +67,7 @@ void eaw_auto_level_reference(const eaw_auto_level *L, int threads)
                             for (int c = 0; c < 3; c++)
                                 d2 += pow((double)L->p[c][p] - L->p[c][q], 2);
                             e += d2 * sqrt((double)L->ipfoot[p] * L->ipfoot[q]) /
-                                 ((double)L->kp * L->kp * (double)s * s);
+                                 ((double)L->kp * L->kp * (double)s);
                         }
                         wt *= exp(-e);
                     }
