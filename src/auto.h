@@ -12,21 +12,29 @@ extern "C" {
 
 /* Defaults of the automatic parameters (chosen by tests/bench/auto on the tracer scenes; the
  * figures are in eawdenoise(1), AUTO MODE). */
-#define EAW_AUTO_SIGMA_L 4.0f   /* σ_l, as in SVGF (Schied et al. 2017, sec. 4.3) */
-#define EAW_AUTO_SIGMA_N 0.5f   /* σ_n on |N(p)-N(q)| */
-#define EAW_AUTO_POS_SCALE 4.0f /* σ_p in units of sqrt(step) x pixel footprint */
+#define EAW_AUTO_SIGMA_L 4.0f /* σ_l, as in SVGF (Schied et al. 2017, sec. 4.3) */
+#define EAW_AUTO_SIGMA_N 0.5f /* σ_n on |N(p)-N(q)| */
+/* σ_p = k sqrt(step) f, f the pixel footprint. Growing with the step itself (as before) gave
+ * auto/literal 0.173/0.265/0.283 at 1/4/16 spp (geomeans, with the 5x5 clamp); sqrt(step)
+ * 0.177/0.259/0.270; step^0.75 and step^0.25 were between or worse at 4 spp. */
+#define EAW_AUTO_POS_SCALE 4.0f
 /* The guide similarity of the local-moments variance window (auto_estimate.c): the filter's
  * defaults before the symmetric kernel, kept apart so the estimator is tuned on its own. */
 #define EAW_AUTO_MOMENTS_SIGMA_N 0.25f
 #define EAW_AUTO_MOMENTS_POS_SCALE 2.0f
-#define EAW_AUTO_CLAMP_K 3.0f /* firefly clamp: noise deviations above the 3x3 neighbours' mean */
+/* Firefly clamp (auto.c): noise deviations above the 5x5 neighbours' mean. Without it
+ * auto/literal was 0.220/0.298/0.307 at 1/4/16 spp; 3x3 window k 1.5: 0.171/0.284/0.293, 2:
+ * 0.167/0.274/0.286, 3: 0.176/0.269/0.284; 5x5 (with sqrt(step)) k 2.5: 0.170/0.259/0.271, 3:
+ * 0.177/0.259/0.270, 3.5: 0.188/0.261/0.270. */
+#define EAW_AUTO_CLAMP_K 3.0f
 #define EAW_AUTO_ALBEDO_EPS 0.01f /* albedo floor of the demodulation */
 #define EAW_AUTO_TILE 64          /* pixels per row segment for the tile skip */
 /* levels_auto: stop after a level whose change of the luminance, summed over the image, is below
  * this many times the summed (capped) propagated variance of its output. Bench, tracer scenes at
  * 1/4/16 spp, at most 5 levels: 0.01 (the old floor, a share of the input's noise power) moved
- * relMSE by +11.6% on box 1 spp; 1 and 2 move every case by < 1% except shadows 16 spp at 2
- * (-1.3%); 1 keeps a margin. */
+ * relMSE by +11.6% on box 1 spp; 1 leaves every case within 0.000% but box and shadows at 16 spp
+ * (4 levels: -2.5% and -0.36%, better); 2 (before sqrt(step)) stopped shadows 16 spp early at
+ * -1.3%. */
 #define EAW_AUTO_LEVEL_TAU 1.0
 
 /* Rec. 709 luminance, the ℓ of the variance-guided weight. */

@@ -1,5 +1,6 @@
 /* test_auto.c: EAW_MODE_AUTO: demodulation round trip, variance estimators on noise of known σ,
- * scale-free position term, background isolation, and every skip against its non-skip path. */
+ * scale-free position term, background isolation, every skip against its non-skip path, and the
+ * firefly clamp's bound. */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -370,6 +371,45 @@ static void test_alpha_zero(void)
     CHECK(r1.pixels_background == holes && r1.pixels_alpha_zero == 0);
 }
 
+/* The firefly clamp: on noise-free illumination whose variance AOV claims a deviation of 5%, one
+ * pixel at 50x its value. Every auto-mode output is a convex combination of the clamped level-0
+ * values, so the firefly's demodulated luminance must come out at most the brightest
+ * illumination in the image plus EAW_AUTO_CLAMP_K of the largest claimed deviations (computed
+ * here from the scene, not from the filter), and not below its neighbours' darkest. Without
+ * the clamp it stays near 50x (its neighbours reject it). */
+static void test_firefly_clamp(void)
+{
+    make_scene(&sa, 0, 1);
+    double lmax = 0, sdmax = 0, lmin = INFINITY;
+    const int fx = W / 2, fy = 3 * H / 4, fp = fy * W + fx;
+    for (int i = 0; i < N; i++) {
+        double lf = eaw_luma(sa.alb[0][i], sa.alb[1][i], sa.alb[2][i]);
+        double l = eaw_luma(sa.col[0][i] / sa.alb[0][i], sa.col[1][i] / sa.alb[1][i],
+                            sa.col[2][i] / sa.alb[2][i]);
+        sa.var[i] = (float)pow(0.05 * eaw_luma(sa.col[0][i], sa.col[1][i], sa.col[2][i]), 2);
+        if (l > lmax) lmax = l;
+        if (sqrt(sa.var[i]) / lf > sdmax) sdmax = sqrt(sa.var[i]) / lf;
+        int x = i % W, y = i / W;
+        if (abs(x - fx) <= 2 && abs(y - fy) <= 2 && i != fp && l < lmin) lmin = l;
+    }
+    for (int c = 0; c < 3; c++)
+        sa.col[c][fp] *= 50;
+    eaw_frame f;
+    frame_of(&sa, &f, 1);
+    f.variance = sa.var;
+    eaw_params p;
+    eaw_params_default(&p);
+    p.mode = EAW_MODE_AUTO;
+    CHECK(eaw_filter(&f, o0, &p, NULL) == EAW_OK);
+    double lo = eaw_luma(out0[0][fp] / sa.alb[0][fp], out0[1][fp] / sa.alb[1][fp],
+                         out0[2][fp] / sa.alb[2][fp]);
+    double bound = lmax + EAW_AUTO_CLAMP_K * sdmax;
+    printf("firefly clamp: x50 pixel comes out at %.4f (bound %.4f, neighbours from %.4f)\n", lo,
+           bound, lmin);
+    CHECK(lo <= bound * (1 + 1e-5));
+    CHECK(lo >= lmin * (1 - 1e-5));
+}
+
 int main(void)
 {
     test_demod_round_trip();
@@ -379,5 +419,6 @@ int main(void)
     test_skips();
     test_threads_and_denoising();
     test_alpha_zero();
+    test_firefly_clamp();
     CHECK_DONE();
 }
