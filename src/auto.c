@@ -26,6 +26,8 @@
  * - The luminance variance of the pixel mean comes from frame->variance (scaled by the
  *   demodulation), or, when that is absent or zero everywhere (a 1-spp render), from local
  *   moments of the demodulated luminance or a tile-wise MAD of its finest wavelet detail.
+ * - Before level 0, fireflies are clamped to EAW_AUTO_CLAMP_K noise deviations above their 5x5
+ *   neighbours' mean (clamp_fireflies).
  * - Each level i (step 2^i) weights a tap by h(q) exp(-|l(p)-l(q)| / sqrt(D(p) D(q))
  *   - |N(p)-N(q)|^2/σ_n^2 - |P(p)-P(q)|^2 / (k^2 2^i f(p) f(q))), D = σ_l sqrt(g3x3(Var)) + ε,
  *   f the pixel's world footprint (Schied et al. 2017, eq. 3-5, with Dammertz's position term
