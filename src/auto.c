@@ -263,25 +263,27 @@ static int clamp_fireflies(float *const c[3], float *va, float *lum, const float
                     po[x] += g * q;
                 }
             }
-            /* Along the row, and the bound. */
+            /* Along the row, and the bound (selects, so that the loop vectorises). */
             const size_t o = (size_t)y * w;
+            const float *c0 = c[0] + o, *c1 = c[1] + o, *c2 = c[2] + o, *okr = ok + o,
+                        *var = va + o;
+            float *fr = fac + o;
+#pragma omp simd
             for (int x = 0; x < w; x++) {
-                const size_t i = o + (size_t)x;
-                float sl = 0, sv = 0, so = 0;
-                for (int t = 0; t < 5; t++) {
-                    sl += k5[t] * vl[x + t];
-                    sv += k5[t] * vv[x + t];
-                    so += k5[t] * vo[x + t];
-                }
-                float f = 1.0f;
+                const float sl = k5[0] * vl[x] + k5[1] * vl[x + 1] + k5[2] * vl[x + 2] +
+                                 k5[3] * vl[x + 3] + k5[4] * vl[x + 4];
+                const float sv = k5[0] * vv[x] + k5[1] * vv[x + 1] + k5[2] * vv[x + 2] +
+                                 k5[3] * vv[x + 3] + k5[4] * vv[x + 4];
+                const float so = k5[0] * vo[x] + k5[1] * vo[x + 1] + k5[2] * vo[x + 2] +
+                                 k5[3] * vo[x + 3] + k5[4] * vo[x + 4];
                 const float dn = so - own; /* the neighbours' weight */
-                if (ok[i] > 0 && dn > 1.0f / 32) {
-                    const float lp = eaw_luma(c[0][i], c[1][i], c[2][i]);
-                    const float mean = (sl - own * lp) / dn, var = (sv - own * va[i]) / dn;
-                    const float bound = mean + k * sqrtf(var > 0 ? var : 0.0f);
-                    if (lp > bound && bound > 0) f = bound / lp;
-                }
-                fac[i] = f;
+                const int use = (okr[x] > 0) & (dn > 1.0f / 32);
+                const float d = use ? dn : 1.0f;
+                const float lp = eaw_luma(c0[x], c1[x], c2[x]);
+                const float mean = (sl - own * lp) / d, vn = (sv - own * var[x]) / d;
+                const float bound = mean + k * sqrtf(vn > 0 ? vn : 0.0f);
+                const int cl = use & (lp > bound) & (bound > 0);
+                fr[x] = cl ? bound / (cl ? lp : 1.0f) : 1.0f;
             }
         }
 #pragma omp for schedule(static)
