@@ -127,11 +127,57 @@ static eaw_auto_row_fn pick_kernel(eaw_isa want, eaw_isa *used)
     }
 }
 
+/* The output pass: the filtered illumination (ir) times the demodulation factor plus the
+ * emission; fixed pixels, and pixels to repair that no level reached, keep their input colour.
+ * Both sides of each select are loaded unconditionally, or the loops do not vectorise; without
+ * albedo the factor is read from a row of ones (eaw_demod_factor(1) = 1). */
+typedef struct outpass {
+    int w;
+    const float *const *col, *const *emi, *const *alb, *ones, *valid;
+    const float *ir[3];
+    const unsigned char *bg, *fixed, *done;
+    float *const *out;
+} outpass;
+
+static void output_row(const outpass *P, int y)
+{
+    const int w = P->w;
+    const size_t o = (size_t)y * w;
+    for (int c = 0; c < 3; c++) {
+        const float *col = P->col[c] + o, *ir = P->ir[c] + o;
+        const float *em = P->emi ? P->emi[c] + o : NULL, *ar = P->alb ? P->alb[c] + o : P->ones;
+        const unsigned char *bgr = P->bg + o;
+        const float *vr = P->valid + o;
+        const unsigned char *fxr = P->fixed + o, *dn = P->done + o;
+        float *dst = P->out[c] + o;
+        if (em) {
+#pragma omp simd
+            for (int x = 0; x < w; x++) {
+                float r = ar[x], ex = em[x], cv = col[x];
+                float f = bgr[x] ? 1.0f : eaw_demod_factor(r);
+                float e = finite_f(ex) ? ex : 0.0f, fv = ir[x] * f + e;
+                dst[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv : fv;
+            }
+        } else {
+#pragma omp simd
+            for (int x = 0; x < w; x++) {
+                float r = ar[x], cv = col[x];
+                float f = bgr[x] ? 1.0f : eaw_demod_factor(r);
+                float fv = ir[x] * f;
+                dst[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv : fv;
+            }
+        }
+    }
+}
+
 /* Runs every row of a level (rows in the order r, r+s, r+2s, ... as in atrous_fast.c, so the
  * source rows and weight rows a row needs were mostly just used by the row before); returns the
  * row segments skipped, or -1 when out of memory. Each output depends only on the level's input
- * and a fixed tap order, so any thread count gives the same bits. */
-static long long run_level(const eaw_auto_level *L, eaw_auto_row_fn row, int *order, int threads)
+ * and a fixed tap order, so any thread count gives the same bits. With fin, each row's output
+ * pass follows its kernel row at once, reading the row the kernel just wrote (a row's kernel
+ * writes only that row of the level's output). */
+static long long run_level(const eaw_auto_level *L, eaw_auto_row_fn row, const outpass *fin,
+                           int *order, int threads)
 {
     if (!row) {
         eaw_auto_level_reference(L, threads);
@@ -151,7 +197,10 @@ static long long run_level(const eaw_auto_level *L, eaw_auto_row_fn row, int *or
         unsigned csr = eaw_fp_enter();
 #pragma omp for schedule(static)
         for (int i = 0; i < L->h; i++)
-            if (!nomem) skipped += row(L, order[i], &ring, &arows);
+            if (!nomem) {
+                skipped += row(L, order[i], &ring, &arows);
+                if (fin) output_row(fin, order[i]);
+            }
         eaw_fp_leave(csr);
         free(ring.w);
         free(arows.buf);
@@ -605,13 +654,8 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     }
     /* vb is free until level 0; lum holds the input luminance only for levels_auto. */
     long long nclamped = 0;
-    /* A σ_l below the default asks for less smoothing: the luminance weight then spreads an
-     * outlier less, so the clamp backs off in proportion (a tiny --pass-sigma leaves its pass
-     * as read); at and above the default it is the bench-tuned k. */
-    const float kclamp =
-        sl < EAW_AUTO_SIGMA_L ? EAW_AUTO_CLAMP_K * (EAW_AUTO_SIGMA_L / sl) : EAW_AUTO_CLAMP_K;
-    if (clamp_fireflies(ia, va, params->levels_auto ? lum : NULL, valid, w, h, threads, kclamp, vb,
-                        &nclamped) < 0) {
+    if (clamp_fireflies(ia, va, params->levels_auto ? lum : NULL, valid, w, h, threads,
+                        EAW_AUTO_CLAMP_K, vb, &nclamped) < 0) {
         free(repidx);
         free(gcopy);
         free(mem);
@@ -642,7 +686,10 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         L.p[c] = pos ? pos[c] : NULL;
     }
     double *rowsum = malloc(2 * (size_t)h * sizeof *rowsum);
-    if (!rowsum) {
+    float *ones = malloc((size_t)w * sizeof *ones);
+    if (!rowsum || !ones) {
+        free(rowsum);
+        free(ones);
         free(repidx);
         free(gcopy);
         free(mem);
@@ -650,8 +697,11 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         free(order);
         return EAW_ERR_NOMEM;
     }
+    for (int x = 0; x < w; x++)
+        ones[x] = 1.0f;
+    outpass P = {w, frame->color, emi, alb, ones, valid, {NULL}, bg, fixed, done, out};
     long long tiles_skipped = 0;
-    int run = 0;
+    int run = 0, folded = 0;
     eaw_result res = EAW_OK;
     for (int lv = 0; lv < params->levels; lv++) {
         L.s = 1LL << lv;
@@ -664,12 +714,19 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         L.ovar = vb;
         /* The variance feeds the next level's α only; the reference always writes it. */
         L.want_var = lv + 1 < params->levels || !kernel;
-        long long sk = run_level(&L, kernel, order, threads);
+        /* The last level runs the output pass row by row behind the kernel (the level's output
+         * is read back from cache, not memory) unless a repair must change it first; the
+         * reference loop has no rows to follow. */
+        const int fold = kernel && lv + 1 == params->levels && nrep == 0;
+        for (int c = 0; c < 3; c++)
+            P.ir[c] = ib[c];
+        long long sk = run_level(&L, kernel, fold ? &P : NULL, order, threads);
         if (sk < 0) {
             res = EAW_ERR_NOMEM;
             break;
         }
         tiles_skipped += sk;
+        folded = fold;
         if (nrep) repair(&L, repidx, (size_t)nrep, done, threads);
         run++;
         for (int c = 0; c < 3; c++) {
@@ -712,6 +769,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     free(rowsum);
     free(repidx);
     if (res != EAW_OK) {
+        free(ones);
         free(gcopy);
         free(mem);
         free(bytes);
@@ -719,47 +777,12 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         return res;
     }
 
-    /* Fixed pixels, and pixels to repair that no level reached, keep their input colour. Both
-     * sides of each select are loaded unconditionally, or the loops do not vectorise; without
-     * albedo the factor is read from a row of ones (eaw_demod_factor(1) = 1). */
-    float *ones = malloc((size_t)w * sizeof *ones);
-    if (!ones) {
-        free(gcopy);
-        free(mem);
-        free(bytes);
-        free(order);
-        return EAW_ERR_NOMEM;
-    }
-    for (int x = 0; x < w; x++)
-        ones[x] = 1.0f;
+    if (!folded) {
+        for (int c = 0; c < 3; c++)
+            P.ir[c] = ia[c];
 #pragma omp parallel for num_threads(threads) schedule(static)
-    for (int y = 0; y < h; y++) {
-        const size_t o = (size_t)y * w;
-        for (int c = 0; c < 3; c++) {
-            const float *col = frame->color[c] + o, *ir = ia[c] + o;
-            const float *em = emi ? emi[c] + o : NULL, *ar = alb ? alb[c] + o : ones;
-            const unsigned char *bgr = bg + o;
-            const float *vr = valid + o;
-            const unsigned char *fxr = fixed + o, *dn = done + o;
-            float *dst = out[c] + o;
-            if (em) {
-#pragma omp simd
-                for (int x = 0; x < w; x++) {
-                    float r = ar[x], ex = em[x], cv = col[x];
-                    float f = bgr[x] ? 1.0f : eaw_demod_factor(r);
-                    float e = finite_f(ex) ? ex : 0.0f, fv = ir[x] * f + e;
-                    dst[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv : fv;
-                }
-            } else {
-#pragma omp simd
-                for (int x = 0; x < w; x++) {
-                    float r = ar[x], cv = col[x];
-                    float f = bgr[x] ? 1.0f : eaw_demod_factor(r);
-                    float fv = ir[x] * f;
-                    dst[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv : fv;
-                }
-            }
-        }
+        for (int y = 0; y < h; y++)
+            output_row(&P, y);
     }
     free(ones);
     double t1 = now_s();
