@@ -36,7 +36,7 @@ static double ref_at(const float *lum, const float *valid, const float *const nr
     size_t p = (size_t)y * w + x;
     *den_out = 0;
     if (!valid[p]) return 0;
-    double sw = 0, sw2 = 0, s1 = 0, s2 = 0;
+    double sw = 0, sw2 = 0, s1 = 0;
     for (int qy = y - 2; qy <= y + 2; qy++)
         for (int qx = x - 2; qx <= x + 2; qx++) {
             if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
@@ -56,7 +56,6 @@ static double ref_at(const float *lum, const float *valid, const float *const nr
             sw += wt;
             sw2 += wt * wt;
             s1 += wt * v;
-            s2 += wt * v * v;
         }
     double m = s1 / sw, den = sw - sw2 / sw;
     *den_out = den;
