@@ -70,9 +70,10 @@ long long eaw_auto_row_avx512(const eaw_auto_level *L, int y, eaw_ring *ring, ea
  * g3x3 is recomputed here from var and ok, α and β from ipfoot and the sigmas. */
 void eaw_auto_level_reference(const eaw_auto_level *L, int threads);
 
-/* α of a row, computed by the row kernels: α = 0 where ok is 0, else from g3x3(var) / den with
- * den = g3x3(ok) (g3x3: the binomial 3x3 blur (1/4, 1/2, 1/4)^2, taps outside the image
- * dropped, so var / den is the blur over ok pixels renormalised: var is 0 where ok is 0). */
+/* α of a row, computed by the row kernels (kept as -α, see ak_alpha_row): α = 0 where ok is 0, else
+ * from g3x3(var) / den with den = g3x3(ok) (g3x3: the binomial 3x3 blur (1/4, 1/2, 1/4)^2, taps
+ * outside the image dropped, so var / den is the blur over ok pixels renormalised: var is 0 where
+ * ok is 0). */
 
 /* Row y of g3x3(src), unnormalised, into dst[0..w), through the caller's buffer v of w + 2
  * floats (auto_kernel.c; for passes that use the blur of a row at once). */
@@ -87,6 +88,7 @@ void eaw_auto_blur3_row(const float *src, int w, int h, int y, float *v, float *
 #include <string.h>
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 
 #define ALWAYS_INLINE inline __attribute__((always_inline))
@@ -114,7 +116,10 @@ static ALWAYS_INLINE void ak_blur_row(const float *src, int w, int h, int y, flo
         dst[x] = 0.25f * v[x] + 0.5f * v[x + 1] + 0.25f * v[x + 2];
 }
 
-/* Row y of α into ar, through scratch (3 w + 2 floats): den masked by ok, then α (above). */
+/* Row y of α into ar, through scratch (3 w + 2 floats): den masked by ok, then α (above),
+ * stored as -α where ok is 1 and +0 where it is 0, so that its sign bit is ok and a tap needs
+ * no ok(q) load of its own (α(p) α(q) is the same product; zero-filled lanes outside the image
+ * read as not ok, as ok's did). Sign and select on the bits: -fno-signed-zeros is on here. */
 static void ak_alpha_row(const eaw_auto_level *L, long long y, float *scratch, float *ar)
 {
     const float log2e = 1.44269504f, sl = L->sl, eps = L->eps;
@@ -130,7 +135,11 @@ static void ak_alpha_row(const eaw_auto_level *L, long long y, float *scratch, f
 #pragma omp simd
     for (int x = 0; x < w; x++) {
         float d = e[x] > 0 ? e[x] : 1.0f;
-        ar[x] = e[x] > 0 ? sqrtf(log2e / (sl * sqrtf(g[x] / d) + eps)) : 0.0f;
+        float a = sqrtf(log2e / (sl * sqrtf(g[x] / d) + eps));
+        uint32_t u;
+        memcpy(&u, &a, sizeof u);
+        u = e[x] > 0 ? u | 0x80000000u : 0u;
+        memcpy(&ar[x], &u, sizeof u);
     }
 }
 
@@ -197,6 +206,13 @@ static inline vf ak_load_part(const float *row, long long qa, long long w)
     memcpy(&v, t, sizeof v);
     return v;
 #endif
+}
+
+/* ok(q) from the sign bit of the stored α(q): exactly 1.0f or 0.0f, as the ok plane holds. */
+typedef int ak_vi __attribute__((vector_size(sizeof(vf))));
+static ALWAYS_INLINE vf ak_okbit(vf aq)
+{
+    return (vf)(((ak_vi)aq >> 31) & 0x3f800000);
 }
 
 static ALWAYS_INLINE vf ak_dist3(const vf g[3], const vf q[3])
@@ -293,7 +309,8 @@ static ALWAYS_INLINE void ak_fwd(const akrow *R, akctr *C, long long x0, int k, 
     const vf dl = C->l - ak_lum(qc);
     const vf adl = V_MAX(dl, V_SET1(0.0f) - dl);
     vf t = V_SET1(ak_log2h[dy + 2][AK_FDX[k] + 2]);
-    t = V_FNMA(C->a * AK_LD(R->ar[dy], 0, qa, part), adl, t);
+    const vf aq = AK_LD(R->ar[dy], 0, qa, part);
+    t = V_FNMA(C->a * aq, adl, t);
     if (hn) {
         for (int ch = 0; ch < 3; ch++)
             qn[ch] = AK_LD(L->n[ch], ro, qa, part);
@@ -304,7 +321,7 @@ static ALWAYS_INLINE void ak_fwd(const akrow *R, akctr *C, long long x0, int k, 
             qp[ch] = AK_LD(L->p[ch], ro, qa, part);
         t = V_FNMA(C->bk * AK_LD(L->b, ro, qa, part), ak_dist3(C->p, qp), t);
     }
-    const vf wt = ak_exp2(t) * (C->ok * AK_LD(L->ok, ro, qa, part));
+    const vf wt = ak_exp2(t) * (C->ok * ak_okbit(aq));
     V_STORE(R->fw + k * R->stride + x0, wt);
     if (acc) ak_acc(C, wt, qc, L->var, ro, qa, part, R->w, wv);
 }
