@@ -654,8 +654,13 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     }
     /* vb is free until level 0; lum holds the input luminance only for levels_auto. */
     long long nclamped = 0;
-    if (clamp_fireflies(ia, va, params->levels_auto ? lum : NULL, valid, w, h, threads,
-                        EAW_AUTO_CLAMP_K, vb, &nclamped) < 0) {
+    /* A σ_l below the default asks for less smoothing: the luminance weight then spreads an
+     * outlier less, so the clamp backs off in proportion (a tiny --pass-sigma leaves its pass
+     * as read); at and above the default it is the bench-tuned k. */
+    const float kclamp =
+        sl < EAW_AUTO_SIGMA_L ? EAW_AUTO_CLAMP_K * (EAW_AUTO_SIGMA_L / sl) : EAW_AUTO_CLAMP_K;
+    if (clamp_fireflies(ia, va, params->levels_auto ? lum : NULL, valid, w, h, threads, kclamp, vb,
+                        &nclamped) < 0) {
         free(repidx);
         free(gcopy);
         free(mem);
