@@ -271,7 +271,7 @@ eaw_result eaw_filter(const eaw_frame *frame, float *const out[3], const eaw_par
     job.width = frame->width;
     job.height = frame->height;
     job.levels = params->levels;
-    job.threads = params->threads > 0 ? params->threads : omp_get_max_threads();
+    job.threads = params->threads; /* > 0: resolved above */
     job.use_color = isfinite(params->sigma_color);
     job.color_log = job.use_color && params->color_distance == EAW_COLOR_DISTANCE_LOG;
     job.sigma_c = params->sigma_color;

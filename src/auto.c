@@ -356,7 +356,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
 {
     const int w = frame->width, h = frame->height;
     const size_t n = (size_t)w * (size_t)h;
-    const int threads = params->threads > 0 ? params->threads : omp_get_max_threads();
+    const int threads = params->threads; /* > 0: eaw_filter resolved 0 */
     const int skip = !params->no_skip;
     if (params->isa != EAW_ISA_AUTO && !eaw_isa_supported(params->isa)) return EAW_ERR_ISA;
     if (params->sigma_luminance < 0 || params->auto_sigma_normal < 0 ||
@@ -375,12 +375,12 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     float *mem = alloc_planes(NF * n * sizeof(float));
     unsigned char *bytes = alloc_planes(3 * n + (size_t)ntile * h);
     int *order = malloc((size_t)h * sizeof *order);
-    if (!mem || !bytes || !order) {
-        free(mem);
-        free(bytes);
-        free(order);
-        return EAW_ERR_NOMEM;
-    }
+    /* Allocated further on; every exit goes through done:, which frees them all. */
+    float *gcopy = NULL, *ones = NULL;
+    size_t *repidx = NULL;
+    double *rowsum = NULL;
+    eaw_result res = EAW_OK;
+    if (!mem || !bytes || !order) goto nomem;
     float *ia[3] = {mem, mem + n, mem + 2 * n}, *ib[3] = {mem + 3 * n, mem + 4 * n, mem + 5 * n};
     float *va = mem + 6 * n, *vb = mem + 7 * n, *valid = mem + 8 * n;
     float *ipfoot = mem + 9 * n, *beta = mem + 10 * n;
@@ -512,25 +512,14 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         free(orow);
         free(lrow);
     }
-    if (nomem) {
-        free(mem);
-        free(bytes);
-        free(order);
-        return EAW_ERR_NOMEM;
-    }
+    if (nomem) goto nomem;
 
     /* The kernel is built with finite math (auto.part.mk): non-finite guide values, whose pixels
      * are already excluded, are replaced by 0 in private copies. */
-    float *gcopy = NULL;
     const float *nrm_s[3], *pos_s[3];
     if (nbadg) {
         gcopy = alloc_planes(6 * n * sizeof(float));
-        if (!gcopy) {
-            free(mem);
-            free(bytes);
-            free(order);
-            return EAW_ERR_NOMEM;
-        }
+        if (!gcopy) goto nomem;
         for (int c = 0; c < 3; c++) {
             float *dn = gcopy + (size_t)c * n, *dp = gcopy + (size_t)(3 + c) * n;
             for (size_t i = 0; i < n; i++) {
@@ -638,15 +627,8 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         }
         free(g);
     }
-    size_t *repidx = malloc((nrep ? (size_t)nrep : 1) * sizeof *repidx);
-    if (!repidx || nomem) {
-        free(repidx);
-        free(gcopy);
-        free(mem);
-        free(bytes);
-        free(order);
-        return EAW_ERR_NOMEM;
-    }
+    repidx = malloc((nrep ? (size_t)nrep : 1) * sizeof *repidx);
+    if (!repidx || nomem) goto nomem;
     if (nrep) {
         nrep = 0;
         for (size_t i = 0; i < n; i++)
@@ -660,14 +642,8 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     const float kclamp =
         sl < EAW_AUTO_SIGMA_L ? EAW_AUTO_CLAMP_K * (EAW_AUTO_SIGMA_L / sl) : EAW_AUTO_CLAMP_K;
     if (clamp_fireflies(ia, va, params->levels_auto ? lum : NULL, valid, w, h, threads, kclamp, vb,
-                        &nclamped) < 0) {
-        free(repidx);
-        free(gcopy);
-        free(mem);
-        free(bytes);
-        free(order);
-        return EAW_ERR_NOMEM;
-    }
+                        &nclamped) < 0)
+        goto nomem;
 
     /* ε keeps the denominator positive where the variance is 0, relative to the image's level
      * so that the weight does not depend on the units of the colour. */
@@ -690,24 +666,14 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         L.n[c] = nrm ? nrm[c] : NULL;
         L.p[c] = pos ? pos[c] : NULL;
     }
-    double *rowsum = malloc(2 * (size_t)h * sizeof *rowsum);
-    float *ones = malloc((size_t)w * sizeof *ones);
-    if (!rowsum || !ones) {
-        free(rowsum);
-        free(ones);
-        free(repidx);
-        free(gcopy);
-        free(mem);
-        free(bytes);
-        free(order);
-        return EAW_ERR_NOMEM;
-    }
+    rowsum = malloc(2 * (size_t)h * sizeof *rowsum);
+    ones = malloc((size_t)w * sizeof *ones);
+    if (!rowsum || !ones) goto nomem;
     for (int x = 0; x < w; x++)
         ones[x] = 1.0f;
     outpass P = {w, frame->color, emi, alb, ones, valid, {NULL}, bg, fixed, done, out};
     long long tiles_skipped = 0;
     int run = 0, folded = 0;
-    eaw_result res = EAW_OK;
     for (int lv = 0; lv < params->levels; lv++) {
         L.s = 1LL << lv;
         L.kps = 1.0f / (float)L.s; /* σ_p ∝ sqrt(step): EAW_AUTO_POS_SCALE in auto.h */
@@ -771,16 +737,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
             if (d < EAW_AUTO_LEVEL_TAU * v) break;
         }
     }
-    free(rowsum);
-    free(repidx);
-    if (res != EAW_OK) {
-        free(ones);
-        free(gcopy);
-        free(mem);
-        free(bytes);
-        free(order);
-        return res;
-    }
+    if (res != EAW_OK) goto done;
 
     if (!folded) {
         for (int c = 0; c < 3; c++)
@@ -789,7 +746,6 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         for (int y = 0; y < h; y++)
             output_row(&P, y);
     }
-    free(ones);
     double t1 = now_s();
 
     if (report) {
@@ -814,9 +770,16 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         report->tiles_total = (long long)run * ntile * h;
         report->terms_skipped = terms_skipped;
     }
+    goto done;
+nomem:
+    res = EAW_ERR_NOMEM;
+done:
+    free(rowsum);
+    free(ones);
+    free(repidx);
     free(gcopy);
     free(mem);
     free(bytes);
     free(order);
-    return EAW_OK;
+    return res;
 }

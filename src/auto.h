@@ -43,7 +43,7 @@ static inline float eaw_luma(float r, float g, float b)
     return 0.2126f * r + 0.7152f * g + 0.0722f * b;
 }
 
-/* EAW_MODE_AUTO behind eaw_filter (arguments already checked there). */
+/* EAW_MODE_AUTO behind eaw_filter (arguments already checked there, params->threads > 0). */
 eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const eaw_params *params,
                            eaw_report *report);
 
