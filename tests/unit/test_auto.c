@@ -8,6 +8,7 @@
 
 #include "auto.h"
 #include "check.h"
+#include "testrand.h"
 #include "eaw.h"
 
 enum { W = 96, H = 80, N = W * H };
@@ -16,10 +17,7 @@ static uint64_t rng = 88172645463325252ull;
 
 static double urand(void)
 {
-    rng ^= rng << 13;
-    rng ^= rng >> 7;
-    rng ^= rng << 17;
-    return (double)(rng >> 11) / 9007199254740992.0;
+    return test_urand(&rng);
 }
 
 /* Standard normal deviate (Box-Muller). */

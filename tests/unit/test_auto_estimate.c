@@ -9,15 +9,13 @@
 
 #include "auto.h"
 #include "check.h"
+#include "testrand.h"
 
 static uint64_t rng = 0x9e3779b97f4a7c15ull;
 
 static double urand(void)
 {
-    rng ^= rng << 13;
-    rng ^= rng >> 7;
-    rng ^= rng << 17;
-    return (double)(rng >> 11) / 9007199254740992.0;
+    return test_urand(&rng);
 }
 
 static double nrand(void)

@@ -8,15 +8,13 @@
 
 #include "auto.h"
 #include "check.h"
+#include "testrand.h"
 
 static uint64_t rng = 0x2545f4914f6cdd1dull;
 
 static double urand(void)
 {
-    rng ^= rng << 13;
-    rng ^= rng >> 7;
-    rng ^= rng << 17;
-    return (double)(rng >> 11) / 9007199254740992.0;
+    return test_urand(&rng);
 }
 
 static int cmpf(const void *a, const void *b)

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "testrand.h"
 #include "eaw.h"
 
 /* Odd sizes: partial vectors at the row end, steps 8 and 16 beyond the borders. */
@@ -16,10 +17,7 @@ static uint64_t rng = 0x9e3779b97f4a7c15ull;
 
 static double urand(void)
 {
-    rng ^= rng << 13;
-    rng ^= rng >> 7;
-    rng ^= rng << 17;
-    return (double)(rng >> 11) / 9007199254740992.0;
+    return test_urand(&rng);
 }
 
 static float col[3][N], nrm[3][N], pos[3][N], alb[3][N], var[N], bg[N];
