@@ -766,6 +766,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         report->pixels_background = nbg - nalpha0;
         report->pixels_noise_free = nfree;
         report->pixels_alpha_zero = nalpha0;
+        report->pixels_clamped = nclamped;
         report->tiles_skipped = tiles_skipped;
         report->tiles_total = (long long)run * ntile * h;
         report->terms_skipped = terms_skipped;

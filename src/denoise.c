@@ -576,6 +576,7 @@ void eaw_denoise_json(FILE *out, const eaw_denoise_opts *o, const eaw_denoise_st
         eaw_json_num(out, r->sigma_luminance);
         fputs(", \"position_footprint\": ", out);
         eaw_json_num(out, r->position_footprint);
+        fprintf(out, ", \"clamped_pixels\": %lld", r->pixels_clamped);
         fprintf(out,
                 ", \"variance\": \"%s\", \"levels_auto\": %s, \"skipped\": {\"background_pixels\": "
                 "%lld, \"noise_free_pixels\": %lld, \"tiles\": %lld, \"tiles_total\": %lld, "

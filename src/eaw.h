@@ -138,6 +138,7 @@ typedef struct eaw_report {
     long long pixels_background; /* passed through: no geometry */
     long long pixels_noise_free; /* passed through: zero variance in their 3x3 neighbourhood */
     long long pixels_alpha_zero; /* passed through: alpha 0 (frame->alpha), not background */
+    long long pixels_clamped;    /* fireflies scaled down to the clamp's bound before level 0 */
     long long tiles_skipped;     /* 64-pixel row segments with nothing to filter, summed over
                                     levels */
     long long tiles_total;       /* the same segments, filtered or not */

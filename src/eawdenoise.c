@@ -342,11 +342,14 @@ static void print_verbose(const eaw_denoise_opts *o, const eaw_denoise_stats *st
         const eaw_report *r = &st->report;
         fprintf(stderr,
                 "  auto      %d levels run, sigma luminance %g, normal %g, position %g (footprint "
-                "%g), variance from %s\n  skipped   %lld background and %lld noise-free pixels, "
-                "%lld of %lld row tiles, terms 0x%x (1 normal, 2 position, 4 albedo)\n",
+                "%g), variance from %s, %lld pixels clamped as fireflies\n  skipped   %lld "
+                "background and "
+                "%lld noise-free pixels, %lld of %lld row tiles, terms 0x%x (1 normal, 2 "
+                "position, 4 albedo)\n",
                 r->levels_run, r->sigma_luminance, r->sigma_normal, r->sigma_position,
-                r->position_footprint, vs[r->variance_source & 3], r->pixels_background,
-                r->pixels_noise_free, r->tiles_skipped, r->tiles_total, r->terms_skipped);
+                r->position_footprint, vs[r->variance_source & 3], r->pixels_clamped,
+                r->pixels_background, r->pixels_noise_free, r->tiles_skipped, r->tiles_total,
+                r->terms_skipped);
     }
     eaw_passes_print(stderr, &st->passes);
     if (st->report.nonfinite_in)
