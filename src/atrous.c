@@ -316,6 +316,7 @@ eaw_result eaw_filter(const eaw_frame *frame, float *const out[3], const eaw_par
         report->used_position = job.position != NULL;
         report->used_albedo = 0;
         report->used_variance = 0;
+        report->albedo_rejected = 0;
     }
     return EAW_OK;
 }

@@ -399,6 +399,13 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     if (nrm && skip && constant_planes(nrm, 3, bgm, alm, n)) nrm = NULL, terms_skipped |= 1;
     if (pos && skip && constant_planes(pos, 3, bgm, alm, n)) pos = NULL, terms_skipped |= 2;
     if (alb && skip && constant_planes(alb, 3, bgm, alm, n)) alb = NULL, terms_skipped |= 4;
+    /* An albedo that does not explain the colour would shift its mean (auto_albedo.c). */
+    double albdetail = 0;
+    int albrejected = 0;
+    if (alb && !params->force_albedo) {
+        if (eaw_auto_albedo_detail(frame, alb, threads, &albdetail) != EAW_OK) goto nomem;
+        if (!(albdetail <= EAW_AUTO_ALBEDO_RATIO)) alb = NULL, albrejected = 1;
+    }
 
     /* Per pixel: fixed (background, guide not finite, black texel), valid (= ok: filtered and
      * a neighbour), the demodulation factor and the demodulated colour; in the same sweep the
@@ -767,6 +774,8 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         report->pixels_noise_free = nfree;
         report->pixels_alpha_zero = nalpha0;
         report->pixels_clamped = nclamped;
+        report->albedo_rejected = albrejected;
+        report->albedo_detail = (float)albdetail;
         report->tiles_skipped = tiles_skipped;
         report->tiles_total = (long long)run * ntile * h;
         report->terms_skipped = terms_skipped;

@@ -89,6 +89,24 @@ static inline float eaw_auto_ipfoot(float f, float med)
     return f > 0 ? 1.0f / (f * f) : 0.0f;
 }
 
+/* Auto mode demodulates by an albedo only when the ratio below is at most this: the relative
+ * detail of the illumination grows by more than 10% when divided by an albedo that does not
+ * explain it (auto_albedo.c; every tracer scene and Blender file measured at most 0.999). */
+#define EAW_AUTO_ALBEDO_RATIO 1.1
+
+/* The rows the albedo test samples: every s-th (with the row below each), s = 1 up to 511 rows,
+ * else h / 256. */
+static inline int eaw_auto_albedo_stride(int h)
+{
+    return h < 512 ? 1 : h / 256;
+}
+
+/* The relative detail of the illumination's luminance (colour minus emission) demodulated by
+ * alb over that of the illumination itself, over the pixels that are not background
+ * (auto_albedo.c gives the measure); 1 for an image without detail. */
+eaw_result eaw_auto_albedo_detail(const eaw_frame *frame, const float *const alb[3], int threads,
+                                  double *ratio);
+
 /* Median of v[0..n) (reorders v); 0 for n = 0. */
 float eaw_auto_median(float *v, size_t n);
 

@@ -8,6 +8,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "auto.h"
 #include "colorspace.h"
 #include "imageio.h"
 #include "json.h"
@@ -177,6 +178,18 @@ static eaw_result load_emission(eaw_denoise_job *j, eaw_exr *in, int part, const
     return EAW_OK;
 }
 
+void eaw_denoise_warn(FILE *out, const eaw_denoise_opts *o, const eaw_denoise_stats *st)
+{
+    if (o->params.mode != EAW_MODE_AUTO || !st->report.albedo_rejected) return;
+    const char *f = st->map_file[EAW_AOV_ALBEDO] ? st->map_file[EAW_AOV_ALBEDO] : o->input;
+    fprintf(
+        out,
+        "eawdenoise: warning: %s: the albedo (%s, %s, %s in %s) does not explain the colour (its "
+        "relative detail is %.2fx with it, more than %.2fx): not demodulated; "
+        "--force-albedo uses it anyway\n",
+        o->input, st->map_names[EAW_AOV_ALBEDO][0], st->map_names[EAW_AOV_ALBEDO][1],
+        st->map_names[EAW_AOV_ALBEDO][2], f, st->report.albedo_detail, EAW_AUTO_ALBEDO_RATIO);
+}
 /* The names of the emission passes load_emission reads, appended to names; returns the count. */
 static int emission_names(const eaw_exr *in, int part, const char *layer, char nm[12][300],
                           const char **names, int n)
@@ -576,7 +589,9 @@ void eaw_denoise_json(FILE *out, const eaw_denoise_opts *o, const eaw_denoise_st
         eaw_json_num(out, r->sigma_luminance);
         fputs(", \"position_footprint\": ", out);
         eaw_json_num(out, r->position_footprint);
-        fprintf(out, ", \"clamped_pixels\": %lld", r->pixels_clamped);
+        fprintf(out, ", \"clamped_pixels\": %lld, \"albedo_rejected\": %s, \"albedo_detail\": ",
+                r->pixels_clamped, r->albedo_rejected ? "true" : "false");
+        eaw_json_num(out, r->albedo_detail);
         fprintf(out,
                 ", \"variance\": \"%s\", \"levels_auto\": %s, \"skipped\": {\"background_pixels\": "
                 "%lld, \"noise_free_pixels\": %lld, \"tiles\": %lld, \"tiles_total\": %lld, "

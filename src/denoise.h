@@ -28,7 +28,7 @@ typedef struct eaw_denoise_opts {
     const char *preview;               /* --preview PNG/JPEG of the denoised colour, NULL = none */
     int preview_compare;               /* --preview-compare: noisy | denoised */
     const char *ocio, *display, *view; /* the preview's OCIO config and view; NULL = defaults */
-    const char *colorspace;            /* --colorspace of the colour input and output, NULL = linear */
+    const char *colorspace; /* --colorspace of the colour input and output, NULL = linear */
     /* --passes (passes.h): filter Blender's light passes apart, recombine them into the colour. */
     int passes;
     float pass_sigma[EAW_LIGHT_COUNT]; /* --pass-sigma; 0 = the mode's colour sigma */
@@ -60,6 +60,9 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st, ea
 eaw_result eaw_denoise_filter(eaw_denoise_job *job, char *err, size_t errlen, const char **errfile);
 eaw_result eaw_denoise_write(eaw_denoise_job *job, char *err, size_t errlen, const char **errfile);
 void eaw_denoise_job_free(eaw_denoise_job *job);
+
+/* Warnings about a finished frame (an albedo auto mode did not use), one line each, to out. */
+void eaw_denoise_warn(FILE *out, const eaw_denoise_opts *o, const eaw_denoise_stats *st);
 
 /* --json: one object describing a finished frame. */
 void eaw_denoise_json(FILE *out, const eaw_denoise_opts *o, const eaw_denoise_stats *st);

@@ -67,5 +67,6 @@ void eaw_params_default(eaw_params *p)
     p->position_scale = 0;
     p->variance_estimator = 0;
     p->no_skip = 0;
+    p->force_albedo = 0;
     p->color_distance = EAW_COLOR_DISTANCE_LINEAR;
 }

@@ -98,6 +98,8 @@ typedef struct eaw_params {
     float position_scale;    /* σ_p = position_scale * step * local pixel footprint */
     int variance_estimator;  /* without a variance AOV: 1 local moments, 2 tile MAD */
     int no_skip;             /* 1: evaluate every pixel (for testing the skips) */
+    int force_albedo;        /* 1: demodulate even by an albedo that does not explain the colour
+                                (the detail test of auto_albedo.c, EAW_AUTO_ALBEDO_RATIO) */
     eaw_color_distance color_distance; /* EAW_MODE_LITERAL; default LINEAR */
 } eaw_params;
 
@@ -139,6 +141,9 @@ typedef struct eaw_report {
     long long pixels_noise_free; /* passed through: zero variance in their 3x3 neighbourhood */
     long long pixels_alpha_zero; /* passed through: alpha 0 (frame->alpha), not background */
     long long pixels_clamped;    /* fireflies scaled down to the clamp's bound before level 0 */
+    int albedo_rejected;         /* 1: an albedo was given but not used: it does not explain the
+                                    colour (see eaw_params.force_albedo) */
+    float albedo_detail;         /* the test's ratio (auto_albedo.c); 0 when not measured */
     long long tiles_skipped;     /* 64-pixel row segments with nothing to filter, summed over
                                     levels */
     long long tiles_total;       /* the same segments, filtered or not */

@@ -46,6 +46,8 @@ static void usage(FILE *out)
           "      --position-scale K   auto: position sigma in pixel footprints x step (default 4)\n"
           "      --variance-estimator moments|mad  auto, without a variance AOV (default moments)\n"
           "      --no-skip            auto: filter every pixel (no noise-free/tile/term skips)\n"
+          "      --force-albedo       auto: demodulate even by an albedo that does not explain\n"
+          "                           the colour (by default it is then not used; a warning)\n"
           "      --isa NAME           auto, reference, scalar, avx2, avx512 (default auto)\n"
           "      --passes             filter Blender's light passes (DiffDir ... VolumeInd) apart\n"
           "                           and recombine them into the colour (see PASSES)\n"
@@ -254,7 +256,14 @@ enum { OPT_COLOR_DISTANCE = 1400 };
 enum { OPT_PASSES = 1300, OPT_PASS_SIGMA };
 
 /* Auto mode (auto.c). */
-enum { OPT_SIGMA_L = 1200, OPT_AUTO_SIGMA_N, OPT_POS_SCALE, OPT_VAR_EST, OPT_NO_SKIP };
+enum {
+    OPT_SIGMA_L = 1200,
+    OPT_AUTO_SIGMA_N,
+    OPT_POS_SCALE,
+    OPT_VAR_EST,
+    OPT_NO_SKIP,
+    OPT_FORCE_ALBEDO
+};
 /* EXR output (exrio.c). */
 enum { OPT_ZIP_LEVEL = 1500 };
 
@@ -273,6 +282,7 @@ static const struct option long_opts[] = {
     {"position-scale", required_argument, 0, OPT_POS_SCALE},
     {"variance-estimator", required_argument, 0, OPT_VAR_EST},
     {"no-skip", no_argument, 0, OPT_NO_SKIP},
+    {"force-albedo", no_argument, 0, OPT_FORCE_ALBEDO},
     {"passes", no_argument, 0, OPT_PASSES},
     {"pass-sigma", required_argument, 0, OPT_PASS_SIGMA},
     {"threads", required_argument, 0, 'j'},
@@ -429,6 +439,10 @@ static int parse_args(int argc, char **argv, cli *out)
             break;
         case OPT_NO_SKIP:
             o.params.no_skip = 1;
+            break;
+        case OPT_FORCE_ALBEDO:
+            if (!auto_opt) auto_opt = "--force-albedo";
+            o.params.force_albedo = 1;
             break;
         case OPT_PASSES:
             o.passes = 1;
@@ -728,6 +742,7 @@ int main(int argc, char **argv)
         return r == EAW_ERR_ARG ? EXIT_USAGE : EXIT_FAILED;
     }
     if (list) return EXIT_OK;
+    if (!quiet) eaw_denoise_warn(stderr, &o, &st);
     if (verbose && !quiet) print_verbose(&o, &st);
     if (json) eaw_denoise_json(stdout, &o, &st);
     if (!quiet && !verbose && isatty(STDERR_FILENO))

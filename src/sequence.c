@@ -369,6 +369,10 @@ static void report(run *r, job *j)
             fprintf(stderr, PROG ": frame %d: skipped, %s does not exist\n", j->frame, j->missing);
         fflush(stderr);
     }
+    if (!o->quiet && j->state == J_DONE && j->st.report.albedo_rejected) {
+        clear_progress(r);
+        eaw_denoise_warn(stderr, &j->o, &j->st);
+    }
     if (!o->quiet && o->progress) show_progress(r, j->frame);
 }
 

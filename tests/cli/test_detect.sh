@@ -1,8 +1,8 @@
 # test_detect.sh: AOV detection on every naming scheme (files written by OpenImageIO).
 . "$ROOT/tests/lib.sh"
-# The inputs are uniform noise in every channel, albedo included: an albedo unrelated to the
-# colour is not something auto mode's demodulation can undo (colour/albedo averaged, times
-# albedo, moves the mean), so the filtering checks here run the literal filter.
+# The inputs are uniform noise in every channel, albedo included: auto mode would not
+# demodulate by such an albedo (it does not explain the colour; tests/auto/test_albedo_guard.sh),
+# and the filtering checks here are of the detection, so they run the literal filter.
 $PY "$ROOT/tests/cli/mkdetect.py" . || { echo "cannot make inputs"; exit 1; }
 
 expect_exit 0 "$EAWDENOISE" --list blender4.exr

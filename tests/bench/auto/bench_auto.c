@@ -127,7 +127,8 @@ static int run(const eaw_frame *fr, const eaw_params *p, float *out[3], eaw_repo
     return 1;
 }
 
-/* Auto-mode variants from "key=value,key=value" (levels, sl, sn, kp, est, lauto, noalb, noskip). */
+/* Auto-mode variants from "key=value,key=value" (levels, sl, sn, kp, est, lauto, noalb, noskip,
+ * falb: force_albedo, no detail test). */
 static void apply_variant(const char *v, eaw_params *p, int *noalb)
 {
     char buf[256];
@@ -146,6 +147,7 @@ static void apply_variant(const char *v, eaw_params *p, int *noalb)
         if (!strcmp(tok, "lauto")) p->levels_auto = (int)x;
         if (!strcmp(tok, "noalb")) *noalb = (int)x;
         if (!strcmp(tok, "noskip")) p->no_skip = (int)x;
+        if (!strcmp(tok, "falb")) p->force_albedo = (int)x;
     }
 }
 
