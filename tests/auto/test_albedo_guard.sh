@@ -47,6 +47,10 @@ expect_exit 0 "$EAWDENOISE" -q noalb.exr --albedo-file rand.exr -o quiet.exr --o
 expect_exit 0 "$EAWDENOISE" noalb.exr --albedo-file rand.exr -o forced.exr --only-color --force-albedo &&
     ok "--force-albedo runs"
 case $OUT in *warning*) fail "warning with --force-albedo: $OUT" ;; esac
+cp noalb.exr seq_0001.exr && cp noalb.exr seq_0002.exr || fail "copy frames"
+expect_exit 0 "$EAWDENOISE" seq_####.exr --frames 1-2 --albedo-file rand.exr -o out_####.exr --only-color &&
+    [ "$(printf '%s\n' "$OUT" | grep -c '^eawdenoise: warning: seq_000[12].exr: the albedo (R, G, B in rand.exr) does not explain')" -eq 2 ] &&
+    ok "a sequence warns once per frame" || fail "sequence warnings: $OUT"
 expect_exit 2 "$EAWDENOISE" noalb.exr --albedo-file rand.exr -o x.exr --force-albedo --mode literal &&
     expect_msg "eawdenoise: --force-albedo is an auto-mode option: it does nothing with --mode literal" &&
     ok "--force-albedo refused in literal mode"
