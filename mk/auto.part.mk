@@ -24,4 +24,5 @@ $(BUILD)/obj/auto_kernel.o $(BUILD)/obj/auto_kernel_avx2.o $(BUILD)/obj/auto_ker
 # sqrtf inline (no errno to set) in the set-up loops, and no trapping math: with it GCC sinks the
 # float work of a select into a branch and the set-up loops do not vectorise. Values are IEEE as
 # before (neither flag changes a result; nothing reads the exception flags).
-$(BUILD)/obj/auto.o $(BUILD)/obj/auto_estimate.o $(BUILD)/obj/auto_albedo.o: CFLAGS_BASE += -fno-math-errno -fno-trapping-math
+$(BUILD)/obj/auto.o $(BUILD)/obj/auto_estimate.o $(BUILD)/obj/auto_albedo.o \
+    $(BUILD)/obj/auto_moments_avx2.o $(BUILD)/obj/auto_moments_avx512.o: CFLAGS_BASE += -fno-math-errno -fno-trapping-math

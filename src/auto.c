@@ -561,7 +561,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     if (vsrc != 1) {
         vsrc = est == 1 ? 2 : 3;
         if (est == 1)
-            eaw_auto_var_moments(lum, valid, nrm, pos, ipfoot, w, h, threads, va);
+            eaw_auto_var_moments_isa(lum, valid, nrm, pos, ipfoot, w, h, threads, isa_used, va);
         else
             eaw_auto_var_mad(lum, valid, w, h, threads, va);
     }

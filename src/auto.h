@@ -61,6 +61,11 @@ static inline float eaw_demod_factor(float a)
 void eaw_auto_var_moments(const float *lum, const float *valid, const float *const normal[3],
                           const float *const position[3], const float *ipfoot, int width,
                           int height, int threads, float *var);
+/* The same with the row loop compiled for isa (EAW_ISA_AUTO: the CPU's best; REFERENCE and
+ * SCALAR: baseline SSE2); every ISA gives the same bits. */
+void eaw_auto_var_moments_isa(const float *lum, const float *valid, const float *const normal[3],
+                              const float *const position[3], const float *ipfoot, int width,
+                              int height, int threads, eaw_isa isa, float *var);
 
 /* Per-pixel variance from the finest B3 wavelet detail of lum[]: per 16x16 tile, the robust
  * sigma MAD/0.6745 of the detail over valid pixels, corrected for the detail's gain on white

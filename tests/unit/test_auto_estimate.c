@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "atrous_internal.h"
 #include "auto.h"
 #include "check.h"
 #include "testrand.h"
@@ -135,6 +136,13 @@ static void run_case(int w, int h, double mean, double pinv, int guides)
         }
     for (int t = 2; t <= 3; t++) {
         eaw_auto_var_moments(lum, valid, np, pp, pp ? ip : NULL, w, h, t, v2);
+        CHECK(memcmp(var, v2, n * sizeof *var) == 0);
+    }
+    /* Every ISA's copy of the row loop this CPU runs: the same bits (auto_moments.h). */
+    static const eaw_isa isas[] = {EAW_ISA_SCALAR, EAW_ISA_AVX2, EAW_ISA_AVX512};
+    for (int k = 0; k < 3; k++) {
+        if (!eaw_isa_supported(isas[k])) continue;
+        eaw_auto_var_moments_isa(lum, valid, np, pp, pp ? ip : NULL, w, h, 2, isas[k], v2);
         CHECK(memcmp(var, v2, n * sizeof *var) == 0);
     }
     printf("%4dx%-4d mean %-6g invalid %.2f guides %d: max rel %.3g (%d at the threshold)\n", w, h,

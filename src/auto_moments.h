@@ -1,0 +1,158 @@
+/* auto_moments.h: the local-moments variance estimator's row loop, included once by each per-ISA
+ * source file (auto_estimate.c: baseline SSE2; auto_moments_avx2.c, auto_moments_avx512.c). */
+#ifndef EAW_AUTO_MOMENTS_H
+#define EAW_AUTO_MOMENTS_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "auto.h"
+
+/* One row y of eaw_auto_var_moments into var (every column). The per-ISA copies give the same
+ * bits: each pixel's sums run over its taps in the same order whatever the vector width, and C11
+ * (-std=c11) does not contract a * b + c into an FMA, so -mfma changes nothing. */
+typedef void (*eaw_auto_moments_row_fn)(const float *lum, const float *valid,
+                                        const float *const normal[3],
+                                        const float *const position[3], const float *ipfoot,
+                                        int width, int height, int y, float *var);
+void eaw_auto_moments_row_scalar(const float *lum, const float *valid, const float *const normal[3],
+                                 const float *const position[3], const float *ipfoot, int width,
+                                 int height, int y, float *var);
+void eaw_auto_moments_row_avx2(const float *lum, const float *valid, const float *const normal[3],
+                               const float *const position[3], const float *ipfoot, int width,
+                               int height, int y, float *var);
+void eaw_auto_moments_row_avx512(const float *lum, const float *valid, const float *const normal[3],
+                                 const float *const position[3], const float *ipfoot, int width,
+                                 int height, int y, float *var);
+
+#ifdef MOMENTS_ROW_FN
+/* The bits of a float and back. */
+static inline float am_bitsf(uint32_t u)
+{
+    float f;
+    memcpy(&f, &u, sizeof f);
+    return f;
+}
+
+/* The local-moments window's guide similarity exp(-e) (normal and position terms at step 1 with
+ * the estimator's own sigmas, auto.h) is evaluated as 2^(-e log2 e). */
+#define LOG2E 1.4426950408889634
+/* Columns per block: the row's accumulators live on the stack (5 x 4 x 256 bytes). */
+#define MBLK 256
+
+/* 2^t for t <= 0, the degree-5 fit of atrous_kernel.h (EXP2_C*) in plain C: relative error
+ * <= 1.81e-7 (measured on every float in [-1, 0] and a 3e-6 grid down to -126); t < -127 and
+ * NaN give 0 (expf gave denormals below 2^-126: weights no sum can notice). Written so that GCC
+ * vectorises it for baseline SSE2 with the same bits on any CPU: no FMA (ISO C does not
+ * contract), floor by the 1.5 * 2^23 rounding trick (floorf needs SSE4.1), 2^n through the
+ * exponent field. */
+static inline float exp2_poly(float t)
+{
+    t = t > -127.0f ? t : -127.0f;
+    float r = (t + 12582912.0f) - 12582912.0f; /* nearest integer */
+    float n = r > t ? r - 1.0f : r;            /* floor */
+    float f = t - n;
+    float p = 0.00187757646f * f + 0.00898934063f;
+    p = p * f + 0.0558263175f;
+    p = p * f + 0.240153611f;
+    p = p * f + 0.693153083f;
+    p = p * f + 0.99999994f;
+    int32_t e = ((int32_t)n + 127) * 8388608; /* << 23; 0 for n = -127 */
+    return p * am_bitsf((uint32_t)e);
+}
+
+/* The moments of one block of columns [x0, x1) of row y, for a compile-time choice of guides
+ * (so each of the four variants has a branch-free inner loop over x, which vectorises). Float
+ * sums shifted by the centre value as before; the variance agrees with the double-sum, expf
+ * estimator within 8.3e-6 relative on the 1080p Blender frame (tests/unit/test_auto_estimate.c
+ * holds it to 1e-4 of a plain double loop of the rule). */
+static inline __attribute__((always_inline)) void
+moments_block(const float *lum, const float *valid, const float *const normal[3],
+              const float *const position[3], const float *ipfoot, int width, int height, int y,
+              int x0, int x1, int use_n, int use_p, float *var)
+{
+    float su[MBLK], su2[MBLK], s1[MBLK], s2[MBLK], kp[MBLK];
+    const int nb = x1 - x0;
+    const size_t o = (size_t)y * width + x0;
+    const float kn = (float)(LOG2E / ((double)EAW_AUTO_MOMENTS_SIGMA_N * EAW_AUTO_MOMENTS_SIGMA_N));
+    const float kpos =
+        (float)(LOG2E / ((double)EAW_AUTO_MOMENTS_POS_SCALE * EAW_AUTO_MOMENTS_POS_SCALE));
+    for (int i = 0; i < nb; i++) {
+        su[i] = su2[i] = s1[i] = s2[i] = 0;
+        kp[i] = use_p ? ipfoot[o + i] * kpos : 0.0f;
+    }
+    const float *lc = lum + o, *vc = valid + o;
+    const float *n0 = use_n ? normal[0] + o : NULL, *n1 = use_n ? normal[1] + o : NULL,
+                *n2 = use_n ? normal[2] + o : NULL;
+    const float *p0 = use_p ? position[0] + o : NULL, *p1 = use_p ? position[1] + o : NULL,
+                *p2 = use_p ? position[2] + o : NULL;
+    /* The 24 taps other than the centre, dy outer, dx inner; a tap outside the image leaves the
+     * block's edge columns out of its range [lo, hi). */
+    for (int dy = -2; dy <= 2; dy++) {
+        if (y + dy < 0 || y + dy >= height) continue;
+        for (int dx = -2; dx <= 2; dx++) {
+            if (!dx && !dy) continue;
+            const ptrdiff_t dq = (ptrdiff_t)dy * width + dx;
+            const int lo = x0 + dx < 0 ? -dx - x0 : 0;
+            const int hi = x1 + dx > width ? width - dx - x0 : nb;
+#pragma omp simd
+            for (int i = lo; i < hi; i++) {
+                float e = 0;
+                if (use_n) {
+                    float a = n0[i] - n0[i + dq], b = n1[i] - n1[i + dq], c = n2[i] - n2[i + dq];
+                    e = (a * a + b * b + c * c) * kn;
+                }
+                if (use_p) {
+                    float a = p0[i] - p0[i + dq], b = p1[i] - p1[i + dq], c = p2[i] - p2[i + dq];
+                    e += (a * a + b * b + c * c) * kp[i];
+                }
+                /* Selects after the arithmetic: an invalid neighbour's guides or value may be
+                 * anything, NaN included, and must not reach the sums. */
+                const int ok = vc[i + dq] != 0;
+                float w = exp2_poly(-e), d = lc[i + dq] - lc[i];
+                w = ok ? w : 0.0f;
+                d = ok ? d : 0.0f;
+                float wd = w * d;
+                su[i] += w;
+                su2[i] += w * w;
+                s1[i] += wd;
+                s2[i] += wd * d;
+            }
+        }
+    }
+    for (int i = 0; i < nb; i++) {
+        /* Unbiased weighted variance: divide by sw - sw2/sw (reliability weights). With the
+         * centre's weight c = 1 (d = 0) apart from the u = sum of the others, sw^2 - sw2 is
+         * 2u + (u^2 - u2): a sum of non-negative terms, where sw - sw2/sw in float cancelled
+         * (13% off where one neighbour has nearly all the weight). */
+        double u = su[i], sw = 1.0 + u, den = (2.0 * u + (u * u - su2[i])) / sw;
+        double m = s1[i] / sw, v = (s2[i] - sw * m * m) / den;
+        var[o + i] = vc[i] != 0 && den > 1e-6 ? (float)(v > 0 ? v : 0.0) : 0.0f;
+    }
+}
+
+void MOMENTS_ROW_FN(const float *lum, const float *valid, const float *const normal[3],
+                    const float *const position[3], const float *ipfoot, int width, int height,
+                    int y, float *var)
+{
+    const int use_n = normal != NULL, use_p = position != NULL;
+    for (int x0 = 0; x0 < width; x0 += MBLK) {
+        int x1 = x0 + MBLK < width ? x0 + MBLK : width;
+        if (use_n && use_p)
+            moments_block(lum, valid, normal, position, ipfoot, width, height, y, x0, x1, 1, 1,
+                          var);
+        else if (use_n)
+            moments_block(lum, valid, normal, position, ipfoot, width, height, y, x0, x1, 1, 0,
+                          var);
+        else if (use_p)
+            moments_block(lum, valid, normal, position, ipfoot, width, height, y, x0, x1, 0, 1,
+                          var);
+        else
+            moments_block(lum, valid, normal, position, ipfoot, width, height, y, x0, x1, 0, 0,
+                          var);
+    }
+}
+#endif /* MOMENTS_ROW_FN */
+
+#endif
