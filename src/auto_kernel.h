@@ -241,8 +241,11 @@ typedef struct akrow {
     long long stride;
 } akrow;
 
+/* The centre's state across its 24 taps: only what the taps read, and the sums. Its colour,
+ * variance and ok are read again by ak_finish (ok from α's sign bit) rather than kept: with
+ * them live across the taps the registers ran out and the taps spilled (measured). */
 typedef struct akctr {
-    vf c[3], n[3], p[3], l, a, bk, ok, var;
+    vf n[3], p[3], l, a, bk;
     vf sw, s[3], sv;
 } akctr;
 
@@ -254,22 +257,21 @@ static ALWAYS_INLINE void ak_centre(const akrow *R, akctr *C, long long x0, int 
 {
     const eaw_auto_level *L = R->L;
     const long long o = R->yo;
+    vf c[3];
     for (int ch = 0; ch < 3; ch++) {
-        C->c[ch] = AK_LD(L->c[ch], o, x0, part);
+        c[ch] = AK_LD(L->c[ch], o, x0, part);
         C->n[ch] = C->p[ch] = V_SET1(0.0f);
         if (hn) C->n[ch] = AK_LD(L->n[ch], o, x0, part);
         if (hp) C->p[ch] = AK_LD(L->p[ch], o, x0, part);
     }
-    C->ok = AK_LD(L->ok, o, x0, part);
     C->a = AK_LD(R->ar[0], 0, x0, part);
-    C->var = AK_LD(L->var, o, x0, part);
     C->bk = V_SET1(0.0f);
     if (hp) C->bk = V_SET1(L->kps) * AK_LD(L->b, o, x0, part);
-    C->l = ak_lum(C->c);
-    C->sw = V_SET1(AK_H00) * C->ok;
+    C->l = ak_lum(c);
+    C->sw = V_SET1(AK_H00) * ak_okbit(C->a);
     for (int ch = 0; ch < 3; ch++)
-        C->s[ch] = C->sw * C->c[ch];
-    C->sv = C->sw * C->sw * C->var;
+        C->s[ch] = C->sw * c[ch];
+    C->sv = C->sw * C->sw * AK_LD(L->var, o, x0, part);
 }
 
 static ALWAYS_INLINE void ak_acc(akctr *C, vf wt, const vf q[3], const float *qvp, long long ro,
@@ -321,7 +323,10 @@ static ALWAYS_INLINE void ak_fwd(const akrow *R, akctr *C, long long x0, int k, 
             qp[ch] = AK_LD(L->p[ch], ro, qa, part);
         t = V_FNMA(C->bk * AK_LD(L->b, ro, qa, part), ak_dist3(C->p, qp), t);
     }
-    const vf wt = ak_exp2(t) * (C->ok * ak_okbit(aq));
+    /* ok(p) ok(q): both sign bits of the stored α set. Selecting the bits of 2^t is the
+     * product by 1 or 0 that it replaces, exactly (2^t >= 0), in fewer operations. */
+    const ak_vi both = ((ak_vi)C->a & (ak_vi)aq) >> 31;
+    const vf wt = (vf)((ak_vi)ak_exp2(t) & both);
     V_STORE(R->fw + k * R->stride + x0, wt);
     if (acc) ak_acc(C, wt, qc, L->var, ro, qa, part, R->w, wv);
 }
@@ -359,14 +364,17 @@ static ALWAYS_INLINE void ak_store(float *dst, vf v, long long nl)
 
 /* Writes the lanes: ok = 1 gives the normalised sums (Σ w >= h00 > 0), ok = 0 gives the input
  * back exactly (every sum is 0 there). */
-static ALWAYS_INLINE void ak_finish(const akrow *R, akctr *C, long long x0, long long nl, int wv)
+static ALWAYS_INLINE void ak_finish(const akrow *R, akctr *C, long long x0, long long nl, int part,
+                                    int wv)
 {
     const eaw_auto_level *L = R->L;
-    const vf off = V_SET1(1.0f) - C->ok;
+    const long long o = R->yo;
+    const vf off = V_SET1(1.0f) - ak_okbit(C->a);
     const vf inv = V_SET1(1.0f) / (C->sw + off);
     for (int ch = 0; ch < 3; ch++)
-        ak_store(L->o[ch] + R->yo + x0, V_FMA(off, C->c[ch], C->s[ch] * inv), nl);
-    if (wv) ak_store(L->ovar + R->yo + x0, V_FMA(off, C->var, C->sv * (inv * inv)), nl);
+        ak_store(L->o[ch] + o + x0, V_FMA(off, AK_LD(L->c[ch], o, x0, part), C->s[ch] * inv), nl);
+    if (wv)
+        ak_store(L->ovar + o + x0, V_FMA(off, AK_LD(L->var, o, x0, part), C->sv * (inv * inv)), nl);
 }
 
 static ALWAYS_INLINE void ak_inside(const akrow *R, long long x0, const int HN, const int HP,
@@ -380,7 +388,7 @@ static ALWAYS_INLINE void ak_inside(const akrow *R, long long x0, const int HN, 
 #pragma GCC unroll 12
     for (int k = 0; k < 12; k++)
         ak_bwd(R, &C, x0, k, 0, WV);
-    ak_finish(R, &C, x0, VW, WV);
+    ak_finish(R, &C, x0, VW, 0, WV);
 }
 
 /* Lanes where taps may leave the image; acc = 0: only the forward weights (ring refill). */
@@ -396,7 +404,7 @@ __attribute__((noinline)) static void ak_border(const akrow *R, long long x0, in
     if (!acc) return;
     for (int k = 0; k < 12; k++)
         ak_bwd(R, &C, x0, k, 1, wv);
-    ak_finish(R, &C, x0, part0 ? R->w - x0 : VW, wv);
+    ak_finish(R, &C, x0, part0 ? R->w - x0 : VW, part0, wv);
 }
 
 static void ak_rowinit(akrow *R, const eaw_auto_level *L, eaw_ring *G, eaw_auto_arows *A,
