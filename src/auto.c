@@ -367,10 +367,11 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     eaw_auto_row_fn kernel = pick_kernel(params->isa, &isa_used);
     double t0 = now_s();
 
-    /* 11 planes (12 with levels_auto): first touching fresh memory costs (page faults, page
+    /* 8 planes (9 with levels_auto): first touching fresh memory costs (page faults, page
      * clearing), so the demodulation factors are recomputed rather than kept, α is computed
-     * per row inside the level kernel, and planes not live at the same time are shared. */
-    const size_t NF = params->levels_auto ? 12 : 11;
+     * per row inside the level kernel, planes not live at the same time are shared, and the
+     * caller's output planes serve as one of the two sets of level planes (below). */
+    const size_t NF = params->levels_auto ? 9 : 8;
     const int ntile = (w + EAW_AUTO_TILE - 1) / EAW_AUTO_TILE;
     float *mem = alloc_planes(NF * n * sizeof(float));
     unsigned char *bytes = alloc_planes(3 * n + (size_t)ntile * h);
@@ -381,11 +382,18 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     double *rowsum = NULL;
     eaw_result res = EAW_OK;
     if (!mem || !bytes || !order) goto nomem;
-    float *ia[3] = {mem, mem + n, mem + 2 * n}, *ib[3] = {mem + 3 * n, mem + 4 * n, mem + 5 * n};
-    float *va = mem + 6 * n, *vb = mem + 7 * n, *valid = mem + 8 * n;
-    float *ipfoot = mem + 9 * n, *beta = mem + 10 * n;
+    /* Level i reads ia and writes ib, then they swap: out (which may not alias the input, eaw.h)
+     * is the set the last level writes, so the output pass works in place on pages the caller
+     * owns (a levels_auto stop on the other parity reads ia into out: the same values). */
+    float *ia[3], *ib[3];
+    for (int c = 0; c < 3; c++) {
+        ia[c] = params->levels % 2 ? mem + (size_t)c * n : out[c];
+        ib[c] = params->levels % 2 ? out[c] : mem + (size_t)c * n;
+    }
+    float *va = mem + 3 * n, *vb = mem + 4 * n, *valid = mem + 5 * n;
+    float *ipfoot = mem + 6 * n, *beta = mem + 7 * n;
     /* The luminance is needed by the estimators (before level 0 writes ib) and by levels_auto. */
-    float *lum = params->levels_auto ? mem + 11 * n : ib[1];
+    float *lum = params->levels_auto ? mem + 8 * n : ib[1];
     unsigned char *fixed = bytes, *bg = bytes + n, *done = bytes + 2 * n, *active = bytes + 3 * n;
 
     /* Which terms run: an absent or (with skips) constant AOV is not evaluated. */
