@@ -143,29 +143,43 @@ static void output_row(const outpass *P, int y)
 {
     const int w = P->w;
     const size_t o = (size_t)y * w;
-    for (int c = 0; c < 3; c++) {
-        const float *col = P->col[c] + o, *ir = P->ir[c] + o;
-        const float *em = P->emi ? P->emi[c] + o : NULL, *ar = P->alb ? P->alb[c] + o : P->ones;
-        const unsigned char *bgr = P->bg + o;
-        const float *vr = P->valid + o;
-        const unsigned char *fxr = P->fixed + o, *dn = P->done + o;
-        float *dst = P->out[c] + o;
-        if (em) {
+    /* The three channels in one loop: the masks are read once per pixel, not once per channel.
+     * Plain pointers, not arrays of them, or the loop does not vectorise. */
+    const float *c0 = P->col[0] + o, *c1 = P->col[1] + o, *c2 = P->col[2] + o;
+    const float *r0 = P->ir[0] + o, *r1 = P->ir[1] + o, *r2 = P->ir[2] + o;
+    const float *a0 = P->alb ? P->alb[0] + o : P->ones, *a1 = P->alb ? P->alb[1] + o : P->ones,
+                *a2 = P->alb ? P->alb[2] + o : P->ones;
+    const unsigned char *bgr = P->bg + o, *fxr = P->fixed + o, *dn = P->done + o;
+    const float *vr = P->valid + o;
+    float *d0 = P->out[0] + o, *d1 = P->out[1] + o, *d2 = P->out[2] + o;
+    if (P->emi) {
+        const float *e0 = P->emi[0] + o, *e1 = P->emi[1] + o, *e2 = P->emi[2] + o;
 #pragma omp simd
-            for (int x = 0; x < w; x++) {
-                float r = ar[x], ex = em[x], cv = col[x];
-                float f = bgr[x] ? 1.0f : eaw_demod_factor(r);
-                float e = finite_f(ex) ? ex : 0.0f, fv = ir[x] * f + e;
-                dst[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv : fv;
-            }
-        } else {
+        for (int x = 0; x < w; x++) {
+            float g0 = a0[x], ex0 = e0[x], cv0 = c0[x];
+            float g1 = a1[x], ex1 = e1[x], cv1 = c1[x];
+            float g2 = a2[x], ex2 = e2[x], cv2 = c2[x];
+            float f0 = bgr[x] ? 1.0f : eaw_demod_factor(g0);
+            float f1 = bgr[x] ? 1.0f : eaw_demod_factor(g1);
+            float f2 = bgr[x] ? 1.0f : eaw_demod_factor(g2);
+            float v0 = r0[x] * f0 + (finite_f(ex0) ? ex0 : 0.0f);
+            float v1 = r1[x] * f1 + (finite_f(ex1) ? ex1 : 0.0f);
+            float v2 = r2[x] * f2 + (finite_f(ex2) ? ex2 : 0.0f);
+            d0[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv0 : v0;
+            d1[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv1 : v1;
+            d2[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv2 : v2;
+        }
+    } else {
 #pragma omp simd
-            for (int x = 0; x < w; x++) {
-                float r = ar[x], cv = col[x];
-                float f = bgr[x] ? 1.0f : eaw_demod_factor(r);
-                float fv = ir[x] * f;
-                dst[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv : fv;
-            }
+        for (int x = 0; x < w; x++) {
+            float g0 = a0[x], cv0 = c0[x], g1 = a1[x], cv1 = c1[x], g2 = a2[x], cv2 = c2[x];
+            float f0 = bgr[x] ? 1.0f : eaw_demod_factor(g0);
+            float f1 = bgr[x] ? 1.0f : eaw_demod_factor(g1);
+            float f2 = bgr[x] ? 1.0f : eaw_demod_factor(g2);
+            float v0 = r0[x] * f0, v1 = r1[x] * f1, v2 = r2[x] * f2;
+            d0[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv0 : v0;
+            d1[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv1 : v1;
+            d2[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv2 : v2;
         }
     }
 }
