@@ -309,7 +309,9 @@ static ALWAYS_INLINE void ak_fwd(const akrow *R, akctr *C, long long x0, int k, 
     for (int ch = 0; ch < 3; ch++)
         qc[ch] = AK_LD(L->c[ch], ro, qa, part);
     const vf dl = C->l - ak_lum(qc);
-    const vf adl = V_MAX(dl, V_SET1(0.0f) - dl);
+    /* |dl| by clearing the sign bit: one operation (max(dl, -dl) took two); the same value, as
+     * a zero's sign does not reach t (t - a aq |dl| with t < 0). */
+    const vf adl = (vf)((ak_vi)dl & 0x7fffffff);
     vf t = V_SET1(ak_log2h[dy + 2][AK_FDX[k] + 2]);
     const vf aq = AK_LD(R->ar[dy], 0, qa, part);
     t = V_FNMA(C->a * aq, adl, t);
