@@ -514,19 +514,23 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
                     var[x] = ((vr[x] > 0) & finite_f(v) & (v > 0)) ? q : 0.0f;
                 }
             }
-            /* The sums apart: reductions in the loops above stop them vectorising. */
+            /* The sums apart: reductions in the loops above stop them vectorising. The integer
+             * ones in a vectorised loop of their own (any order gives the same sums), the float
+             * sum in order (its bits set ε). */
             int rbg = 0, rbad = 0, rcount = 0, rnf = 0, rany = 0, ra0 = 0, rrep = 0;
-            float rsum = 0;
+#pragma omp simd reduction(+ : rbg, rbad, rcount, rnf, ra0, rrep) reduction(| : rany)
             for (int x = 0; x < w; x++) {
                 rbg += bgr[x];
                 rbad += bad[x];
                 rcount += vr[x] > 0;
-                rsum += vr[x] > 0 ? fabsf(lr[x]) : 0.0f;
                 rnf += !finite_f(c0r[x]) + !finite_f(c1r[x]) + !finite_f(c2r[x]);
-                rany |= vr[x] > 0 && fvr[x] > 0 && finite_f(fvr[x]);
-                ra0 += amr[x] == 0 && !(bmr[x] != 0); /* reported apart from the background */
-                rrep += !(vr[x] > 0) && !fxr[x];      /* to repair: the sweep below keeps them */
+                rany |= (vr[x] > 0) & (fvr[x] > 0) & finite_f(fvr[x]);
+                ra0 += (amr[x] == 0) & !(bmr[x] != 0); /* reported apart from the background */
+                rrep += !(vr[x] > 0) & !fxr[x];        /* to repair: the sweep below keeps them */
             }
+            float rsum = 0;
+            for (int x = 0; x < w; x++)
+                rsum += vr[x] > 0 ? fabsf(lr[x]) : 0.0f;
             memset(dn, 0, (size_t)w);
             nbg += rbg;
             nbadg += rbad;
