@@ -10,14 +10,16 @@
 
 /*
  * The weight of a pair (p, q) at step s (auto.c explains the choices):
- *   w(p, q) = h(q - p) ok(p) ok(q) exp(-|l(p) - l(q)| / sqrt(D(p) D(q))
+ *   w(p, q) = h(q - p) ok(p) ok(q) exp(-(l(p) - l(q))^2 / (D(p) D(q))
  *                                    - |N(p) - N(q)|^2 / σ_n^2
  *                                    - |P(p) - P(q)|^2 / (k_p^2 s f(p) f(q)))
  *   D = σ_l sqrt(g3x3(Var l)) + ε,  f = the pixel's world footprint,  l = Rec. 709 luminance.
+ * The luminance term is Gaussian in dl / D where SVGF's is exponential (|dl| / D; auto.c).
  * Both per-pixel scales enter as geometric means of p's and q's, so w(p, q) = w(q, p) and, as
  * in the literal fast path (atrous_kernel.h), each pair's weight is evaluated once. In base 2:
- *   w = 2^t,  t = log2 h - |dl| α(p) α(q) - kn |dN|^2 - kps β(p) β(q) |dP|^2
- *   α = sqrt(log2 e / D),  β = sqrt(log2 e) / (k_p f),  kn = log2 e / σ_n^2,  kps = 1 / s.
+ *   w = 2^t,  t = log2 h - (dl α(p) α(q))^2 - kn |dN|^2 - kps β(p) β(q) |dP|^2
+ *   α = (log2 e)^(1/4) / sqrt(D),  β = sqrt(log2 e) / (k_p f),  kn = log2 e / σ_n^2,
+ *   kps = 1 / s.
  * Outputs: c' = Σ w c(q) / Σ w, Var' = Σ w^2 Var(q) / (Σ w)^2 (SVGF eq. 5); a pixel with
  * ok = 0 passes through (colour and variance) and is nobody's neighbour.
  */
@@ -122,7 +124,7 @@ static ALWAYS_INLINE void ak_blur_row(const float *src, int w, int h, int y, flo
  * read as not ok, as ok's did). Sign and select on the bits: -fno-signed-zeros is on here. */
 static void ak_alpha_row(const eaw_auto_level *L, long long y, float *scratch, float *ar)
 {
-    const float log2e = 1.44269504f, sl = L->sl, eps = L->eps;
+    const float sqrt_log2e = 1.20112241f, sl = L->sl, eps = L->eps;
     const int w = L->w, h = L->h;
     float *v = scratch, *g = v + w + 2, *e = g + w;
     const float *k = L->ok + (size_t)y * w;
@@ -135,7 +137,7 @@ static void ak_alpha_row(const eaw_auto_level *L, long long y, float *scratch, f
 #pragma omp simd
     for (int x = 0; x < w; x++) {
         float d = e[x] > 0 ? e[x] : 1.0f;
-        float a = sqrtf(log2e / (sl * sqrtf(g[x] / d) + eps));
+        float a = sqrtf(sqrt_log2e / (sl * sqrtf(g[x] / d) + eps));
         uint32_t u;
         memcpy(&u, &a, sizeof u);
         u = e[x] > 0 ? u | 0x80000000u : 0u;
@@ -308,13 +310,10 @@ static ALWAYS_INLINE void ak_fwd(const akrow *R, akctr *C, long long x0, int k, 
     vf qc[3], qn[3], qp[3];
     for (int ch = 0; ch < 3; ch++)
         qc[ch] = AK_LD(L->c[ch], ro, qa, part);
-    const vf dl = C->l - ak_lum(qc);
-    /* |dl| by clearing the sign bit: one operation (max(dl, -dl) took two); the same value, as
-     * a zero's sign does not reach t (t - a aq |dl| with t < 0). */
-    const vf adl = (vf)((ak_vi)dl & 0x7fffffff);
     vf t = V_SET1(ak_log2h[dy + 2][AK_FDX[k] + 2]);
     const vf aq = AK_LD(R->ar[dy], 0, qa, part);
-    t = V_FNMA(C->a * aq, adl, t);
+    const vf u = (C->a * aq) * (C->l - ak_lum(qc));
+    t = V_FNMA(u, u, t);
     if (hn) {
         for (int ch = 0; ch < 3; ch++)
             qn[ch] = AK_LD(L->n[ch], ro, qa, part);

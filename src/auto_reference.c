@@ -55,7 +55,7 @@ void eaw_auto_level_reference(const eaw_auto_level *L, int threads)
                     double wt = kb3[i] * kb3[j];
                     if (q != p) {
                         double dq = L->sl * sqrt(blurred_var(L, (int)qx, (int)qy)) + L->eps;
-                        double e = fabs(lp - lum(L, q)) / sqrt(dp * dq);
+                        double dl = lp - lum(L, q), e = dl * dl / (dp * dq);
                         if (hn) {
                             double d2 = 0;
                             for (int c = 0; c < 3; c++)
