@@ -28,14 +28,19 @@
  *   moments of the demodulated luminance or a tile-wise MAD of its finest wavelet detail.
  * - Before level 0, fireflies are clamped to EAW_AUTO_CLAMP_K noise deviations above their 5x5
  *   neighbours' mean (clamp_fireflies).
- * - Each level i (step 2^i) weights a tap by h(q) exp(-|l(p)-l(q)| / sqrt(D(p) D(q))
+ * - Each level i (step 2^i) weights a tap by h(q) exp(-(l(p)-l(q))^2 / (D(p) D(q))
  *   - |N(p)-N(q)|^2/σ_n^2 - |P(p)-P(q)|^2 / (k^2 2^i f(p) f(q))), D = σ_l sqrt(g3x3(Var)) + ε,
  *   f the pixel's world footprint (Schied et al. 2017, eq. 3-5, with Dammertz's position term
  *   made scale-free), and carries the variance as Var' = sum (h w)^2 Var(q) / (sum h w)^2.
  *   SVGF scales the luminance distance by p's deviation alone; the geometric mean of p's and
  *   q's makes w(p, q) = w(q, p), so the row kernel evaluates each pair's exponential once
- *   (12 instead of 24 per pixel, as the literal fast path does); bench figures in
- *   eawdenoise(1), AUTO MODE.
+ *   (12 instead of 24 per pixel, as the literal fast path does). SVGF's luminance term is
+ *   exponential, exp(-|dl| / D); the Gaussian one here accepts differences within the noise
+ *   more readily and rejects larger ones much more (at |dl| = D/2: e^-0.25 against e^-0.5, at
+ *   D: e^-1 both, at 2D: e^-4 against e^-2). Over 4 realisations of each tracer scene at
+ *   16 spp, two thirds of the exponential's error on shadows and glossy was bias (hard shadow
+ *   and reflection edges blurred); the Gaussian took auto/literal from 0.177/0.259/0.270 to
+ *   0.168/0.248/0.246 at 1/4/16 spp at the same σ_l (figures in eawdenoise(1), AUTO MODE).
  * - A non-finite colour (not background) is repaired at each level from its ok neighbours,
  *   weighted by h and the guide terms (it has no luminance), and is nobody's neighbour; one
  *   that no level reaches keeps its input value (as in literal mode).

@@ -25,8 +25,10 @@ extern "C" {
 /* Firefly clamp (auto.c): noise deviations above the 5x5 neighbours' mean. Without it
  * auto/literal was 0.220/0.298/0.307 at 1/4/16 spp; 3x3 window k 1.5: 0.171/0.284/0.293, 2:
  * 0.167/0.274/0.286, 3: 0.176/0.269/0.284; 5x5 (with sqrt(step)) k 2.5: 0.170/0.259/0.271, 3:
- * 0.177/0.259/0.270, 3.5: 0.188/0.261/0.270. */
-#define EAW_AUTO_CLAMP_K 3.0f
+ * 0.177/0.259/0.270, 3.5: 0.188/0.261/0.270. With the Gaussian luminance weight (auto_kernel.h)
+ * k 2.5: 0.159/0.247/0.247, 2.75: 0.163/0.248/0.247, 3: 0.168/0.248/0.246 (box 1 spp SSIM 0.960,
+ * below literal's 0.962), 3.5: 0.190/0.250/0.247. */
+#define EAW_AUTO_CLAMP_K 2.5f
 #define EAW_AUTO_ALBEDO_EPS 0.01f /* albedo floor of the demodulation */
 #define EAW_AUTO_TILE 64          /* pixels per row segment for the tile skip */
 /* levels_auto: stop after a level whose change of the luminance, summed over the image, is below

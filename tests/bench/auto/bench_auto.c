@@ -127,8 +127,10 @@ static int run(const eaw_frame *fr, const eaw_params *p, float *out[3], eaw_repo
     return 1;
 }
 
-/* Auto-mode variants from "key=value,key=value" (levels, sl, sn, kp, est, lauto, noalb, noskip,
- * falb: force_albedo, no detail test). */
+/* Auto-mode variants from "key=value,key=value" (levels, sl, sn, kp, est, lauto, noalb, novar,
+ * noskip, falb): noalb 1 leaves the albedo out of the frame, novar 1 the variance AOV (so that
+ * auto mode estimates the variance, as for a Blender file), both as bits of *noalb; falb 1 is
+ * force_albedo (no detail test). */
 static void apply_variant(const char *v, eaw_params *p, int *noalb)
 {
     char buf[256];
@@ -145,7 +147,8 @@ static void apply_variant(const char *v, eaw_params *p, int *noalb)
         if (!strcmp(tok, "kp")) p->position_scale = (float)x;
         if (!strcmp(tok, "est")) p->variance_estimator = (int)x;
         if (!strcmp(tok, "lauto")) p->levels_auto = (int)x;
-        if (!strcmp(tok, "noalb")) *noalb = (int)x;
+        if (!strcmp(tok, "noalb")) *noalb = (*noalb & ~1) | ((int)x != 0);
+        if (!strcmp(tok, "novar")) *noalb = (*noalb & ~2) | ((int)x != 0) << 1;
         if (!strcmp(tok, "noskip")) p->no_skip = (int)x;
         if (!strcmp(tok, "falb")) p->force_albedo = (int)x;
     }
@@ -222,7 +225,8 @@ static int time_1080(const char *dir, const char *const *variants, int nvar, int
                 p.mode = EAW_MODE_AUTO;
                 apply_variant(variants[v - 1], &p, &noalb);
             }
-            frame_of(&m, &fr, !noalb);
+            frame_of(&m, &fr, !(noalb & 1));
+            if (noalb & 2) fr.variance = NULL;
             eaw_report rep;
             double c0 = cpu_s(), t0 = now_s();
             if (eaw_filter(&fr, o, &p, &rep) != EAW_OK) return 1;
@@ -404,11 +408,12 @@ int main(int argc, char **argv)
                 p.mode = EAW_MODE_AUTO;
                 int noalb = 0;
                 apply_variant(variants[v], &p, &noalb);
-                frame_of(&m, &fr, !noalb);
+                frame_of(&m, &fr, !(noalb & 1));
+                if (noalb & 2) fr.variance = NULL;
                 if (!run(&fr, &p, o, &rep, 1, &t)) return 1;
                 double r, ss;
                 metrics(&ref, (const float *const *)o, &r, &ss);
-                printf("%-8s %4d %10.5f %10.5f %10.5f %8.3f %8.3f  %.3f/%.3f/%.3f c%g n%g p%g; "
+                printf("%-8s %4d %10.5f %10.5f %10.5f %8.3f %8.3f  %.4f/%.4f/%.4f c%g n%g p%g; "
                        "[%s] L%d %.3fs\n",
                        scene, spp, rin, best, r, r / rin, r / best, sin, bssim, ss, bc, bn, bp,
                        variants[v], rep.levels_run, t);
