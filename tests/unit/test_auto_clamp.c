@@ -15,7 +15,8 @@ static long long run(int nfly, const int (*fly)[2])
 {
     for (int i = 0; i < N; i++) {
         col[0][i] = 0.4f, col[1][i] = 0.5f, col[2][i] = 0.6f;
-        /* Luminance deviation 5% of the pixel mean: the clamp's bound is 3 deviations. */
+        /* Luminance deviation 5% of the pixel mean: the clamp's bound is EAW_AUTO_CLAMP_K
+         * deviations above the neighbours' mean. */
         var[i] = 0.025f * 0.025f;
     }
     for (int k = 0; k < nfly; k++)
@@ -35,8 +36,8 @@ static long long run(int nfly, const int (*fly)[2])
     eaw_report r;
     CHECK(eaw_filter(&f, o, &p, &r) == EAW_OK);
     /* Every output is a convex combination of clamped values, and a clamped firefly keeps its
-     * chroma at luminance l + 3 deviations: no green above 0.5 (l + 3 0.025) / l. */
-    const double l = eaw_luma(0.4f, 0.5f, 0.6f), gmax = 0.5 * (l + 3 * 0.025) / l;
+     * chroma at luminance l + k deviations: no green above 0.5 (l + k 0.025) / l. */
+    const double l = eaw_luma(0.4f, 0.5f, 0.6f), gmax = 0.5 * (l + EAW_AUTO_CLAMP_K * 0.025) / l;
     for (int k = 0; k < nfly; k++)
         CHECK(out[1][fly[k][1] * W + fly[k][0]] <= gmax * (1 + 1e-5));
     return r.pixels_clamped;
