@@ -73,6 +73,15 @@ static void frame_of(scene *s, eaw_frame *f, int aovs)
     }
 }
 
+/* Auto mode's defaults (the library's eaw_params_default is literal). */
+static eaw_params auto_params(void)
+{
+    eaw_params p;
+    eaw_params_default(&p);
+    p.mode = EAW_MODE_AUTO;
+    return p;
+}
+
 static float out0[3][N], out1[3][N];
 static float *o0[3] = {out0[0], out0[1], out0[2]}, *o1[3] = {out1[0], out1[1], out1[2]};
 
@@ -101,9 +110,7 @@ static void test_demod_round_trip(void)
         }
     eaw_frame f;
     frame_of(&sa, &f, 1);
-    eaw_params p;
-    eaw_params_default(&p);
-    p.mode = EAW_MODE_AUTO;
+    eaw_params p = auto_params();
     eaw_report rep;
     CHECK(eaw_filter(&f, o0, &p, &rep) == EAW_OK);
     CHECK(rep.used_albedo == 1);
@@ -166,9 +173,7 @@ static void test_variance_estimators(void)
     make_scene(&sa, 0.2, 1);
     eaw_frame f;
     frame_of(&sa, &f, 1);
-    eaw_params p;
-    eaw_params_default(&p);
-    p.mode = EAW_MODE_AUTO;
+    eaw_params p = auto_params();
     p.variance_estimator = 2;
     eaw_report rep;
     CHECK(eaw_filter(&f, o0, &p, &rep) == EAW_OK && rep.variance_source == 3);
@@ -185,9 +190,7 @@ static void test_position_scale(void)
     eaw_frame fa, fb;
     frame_of(&sa, &fa, 1);
     frame_of(&sb, &fb, 1);
-    eaw_params p;
-    eaw_params_default(&p);
-    p.mode = EAW_MODE_AUTO;
+    eaw_params p = auto_params();
     eaw_report ra, rb;
     CHECK(eaw_filter(&fa, o0, &p, &ra) == EAW_OK);
     CHECK(eaw_filter(&fb, o1, &p, &rb) == EAW_OK);
@@ -214,9 +217,7 @@ static void test_background(void)
     eaw_frame f;
     frame_of(&sa, &f, 1);
     f.background = sa.bg;
-    eaw_params p;
-    eaw_params_default(&p);
-    p.mode = EAW_MODE_AUTO;
+    eaw_params p = auto_params();
     eaw_report rep;
     CHECK(eaw_filter(&f, o0, &p, &rep) == EAW_OK);
     int same = 1;
@@ -254,9 +255,7 @@ static void test_skips(void)
     eaw_frame f;
     frame_of(&sa, &f, 1);
     f.variance = sa.var;
-    eaw_params p;
-    eaw_params_default(&p);
-    p.mode = EAW_MODE_AUTO;
+    eaw_params p = auto_params();
     eaw_report r0, r1;
     CHECK(eaw_filter(&f, o0, &p, &r0) == EAW_OK);
     p.no_skip = 1;
@@ -310,9 +309,7 @@ static void test_threads_and_denoising(void)
     eaw_frame f;
     frame_of(&sa, &f, 1);
     f.variance = sa.var;
-    eaw_params p;
-    eaw_params_default(&p);
-    p.mode = EAW_MODE_AUTO;
+    eaw_params p = auto_params();
     p.threads = 1;
     CHECK(eaw_filter(&f, o0, &p, NULL) == EAW_OK);
     p.threads = 3;
@@ -345,9 +342,7 @@ static void test_alpha_zero(void)
     frame_of(&sa, &f, 1);
     f.variance = sa.var;
     f.alpha = alpha;
-    eaw_params p;
-    eaw_params_default(&p);
-    p.mode = EAW_MODE_AUTO;
+    eaw_params p = auto_params();
     eaw_report r0, r1;
     CHECK(eaw_filter(&f, o0, &p, &r0) == EAW_OK);
     long long holes = 0;
@@ -395,9 +390,7 @@ static void test_firefly_clamp(void)
     eaw_frame f;
     frame_of(&sa, &f, 1);
     f.variance = sa.var;
-    eaw_params p;
-    eaw_params_default(&p);
-    p.mode = EAW_MODE_AUTO;
+    eaw_params p = auto_params();
     CHECK(eaw_filter(&f, o0, &p, NULL) == EAW_OK);
     double lo = eaw_luma(out0[0][fp] / sa.alb[0][fp], out0[1][fp] / sa.alb[1][fp],
                          out0[2][fp] / sa.alb[2][fp]);

@@ -25,6 +25,22 @@ static double nrand(void)
     return sqrt(-2 * log(u)) * cos(6.283185307179586 * v);
 }
 
+/* The exponent of the guide similarity of p and q, exp(-e), by the rule in double. */
+static double guide_e(const float *const nrm[3], const float *const pos[3], const float *ipfoot,
+                      size_t p, size_t q)
+{
+    double e = 0;
+    for (int c = 0; c < 3 && nrm; c++) {
+        double d = (double)nrm[c][p] - nrm[c][q];
+        e += d * d / ((double)EAW_AUTO_MOMENTS_SIGMA_N * EAW_AUTO_MOMENTS_SIGMA_N);
+    }
+    for (int c = 0; c < 3 && pos; c++) {
+        double d = (double)pos[c][p] - pos[c][q];
+        e += d * d * ipfoot[p] / ((double)EAW_AUTO_MOMENTS_POS_SCALE * EAW_AUTO_MOMENTS_POS_SCALE);
+    }
+    return e;
+}
+
 /* The rule of auto.h: 5x5 window, weight valid[q] x exp(-(|dN|^2 / sn^2 + |dP|^2 ipfoot[p] /
  * ps^2)), unbiased reliability-weight correction, 0 where valid[p] is 0 or the denominator is
  * <= 1e-6. Also returns the denominator (so the test can leave out pixels at the threshold). */
@@ -41,16 +57,7 @@ static double ref_at(const float *lum, const float *valid, const float *const nr
             if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
             size_t q = (size_t)qy * w + qx;
             if (!valid[q]) continue;
-            double e = 0;
-            for (int c = 0; c < 3 && nrm; c++) {
-                double d = (double)nrm[c][p] - nrm[c][q];
-                e += d * d / ((double)EAW_AUTO_MOMENTS_SIGMA_N * EAW_AUTO_MOMENTS_SIGMA_N);
-            }
-            for (int c = 0; c < 3 && pos; c++) {
-                double d = (double)pos[c][p] - pos[c][q];
-                e += d * d * ipfoot[p] /
-                     ((double)EAW_AUTO_MOMENTS_POS_SCALE * EAW_AUTO_MOMENTS_POS_SCALE);
-            }
+            double e = guide_e(nrm, pos, ipfoot, p, q);
             double wt = exp(-e), v = lum[q];
             sw += wt;
             sw2 += wt * wt;
@@ -65,16 +72,7 @@ static double ref_at(const float *lum, const float *valid, const float *const nr
             if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
             size_t q = (size_t)qy * w + qx;
             if (!valid[q]) continue;
-            double e = 0;
-            for (int c = 0; c < 3 && nrm; c++) {
-                double d = (double)nrm[c][p] - nrm[c][q];
-                e += d * d / ((double)EAW_AUTO_MOMENTS_SIGMA_N * EAW_AUTO_MOMENTS_SIGMA_N);
-            }
-            for (int c = 0; c < 3 && pos; c++) {
-                double d = (double)pos[c][p] - pos[c][q];
-                e += d * d * ipfoot[p] /
-                     ((double)EAW_AUTO_MOMENTS_POS_SCALE * EAW_AUTO_MOMENTS_POS_SCALE);
-            }
+            double e = guide_e(nrm, pos, ipfoot, p, q);
             double d = lum[q] - m;
             ss += exp(-e) * d * d;
         }
