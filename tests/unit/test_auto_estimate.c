@@ -51,31 +51,29 @@ static double ref_at(const float *lum, const float *valid, const float *const nr
     size_t p = (size_t)y * w + x;
     *den_out = 0;
     if (!valid[p]) return 0;
-    double sw = 0, sw2 = 0, s1 = 0;
+    /* The window's weights and values once, then the sums over them. */
+    double wt[25], v[25];
+    int k = 0;
     for (int qy = y - 2; qy <= y + 2; qy++)
         for (int qx = x - 2; qx <= x + 2; qx++) {
             if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
             size_t q = (size_t)qy * w + qx;
             if (!valid[q]) continue;
-            double e = guide_e(nrm, pos, ipfoot, p, q);
-            double wt = exp(-e), v = lum[q];
-            sw += wt;
-            sw2 += wt * wt;
-            s1 += wt * v;
+            wt[k] = exp(-guide_e(nrm, pos, ipfoot, p, q));
+            v[k++] = lum[q];
         }
+    double sw = 0, sw2 = 0, s1 = 0;
+    for (int i = 0; i < k; i++) {
+        sw += wt[i];
+        sw2 += wt[i] * wt[i];
+        s1 += wt[i] * v[i];
+    }
     double m = s1 / sw, den = sw - sw2 / sw;
     *den_out = den;
     /* Two-pass form of the same variance, so the reference itself has no cancellation. */
     double ss = 0;
-    for (int qy = y - 2; qy <= y + 2; qy++)
-        for (int qx = x - 2; qx <= x + 2; qx++) {
-            if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
-            size_t q = (size_t)qy * w + qx;
-            if (!valid[q]) continue;
-            double e = guide_e(nrm, pos, ipfoot, p, q);
-            double d = lum[q] - m;
-            ss += exp(-e) * d * d;
-        }
+    for (int i = 0; i < k; i++)
+        ss += wt[i] * (v[i] - m) * (v[i] - m);
     return den > 1e-6 ? ss / den : 0;
 }
 
