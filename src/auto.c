@@ -296,9 +296,10 @@ static void repair(const eaw_auto_level *L, const size_t *idx, size_t nrep, unsi
  * blotch; the clamp trades that for a small loss of energy (figures in eawdenoise(1), AUTO
  * MODE). One sweep takes the sums row by row into fac (the scale, 1 where nothing is clamped),
  * a second applies it (also to lum when given), so every pixel sees the unclamped image and any
- * thread count gives the same bits. va is 0 where ok is 0. */
+ * thread count gives the same bits. va is 0 where ok is 0. The first sweep, which reads ok's
+ * rows anyway, also writes den (auto_kernel.h). */
 static int clamp_fireflies(float *const c[3], float *va, float *lum, const float *ok, int w, int h,
-                           int threads, float k, float *fac, long long *nclamped)
+                           int threads, float k, float *fac, float *den, long long *nclamped)
 {
     static const float k5[5] = {1.0f / 16, 4.0f / 16, 6.0f / 16, 4.0f / 16, 1.0f / 16};
     const float own = (6.0f / 16) * (6.0f / 16);
@@ -307,12 +308,13 @@ static int clamp_fireflies(float *const c[3], float *va, float *lum, const float
     int nomem = 0;
 #pragma omp parallel num_threads(threads) reduction(+ : nc) reduction(| : nomem)
     {
-        float *buf = calloc(3 * (size_t)(w + 4), sizeof *buf);
+        float *buf = calloc(4 * (size_t)(w + 4), sizeof *buf);
         nomem = buf == NULL;
         float *vl = buf, *vv = buf ? buf + (w + 4) : NULL, *vo = buf ? buf + 2 * (w + 4) : NULL;
 #pragma omp for schedule(static)
         for (int y = 0; y < h; y++) {
             if (!buf) continue;
+            eaw_auto_den_row(ok, w, h, y, buf + 3 * (w + 4), den);
             /* Down the columns (the pads at both ends stay 0). */
             for (int x = 0; x < w; x++)
                 vl[x + 2] = vv[x + 2] = vo[x + 2] = 0;
@@ -386,11 +388,12 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     eaw_auto_row_fn kernel = pick_kernel(params->isa, &isa_used);
     double t0 = now_s();
 
-    /* 8 planes (9 with levels_auto): first touching fresh memory costs (page faults, page
-     * clearing), so the demodulation factors are recomputed rather than kept, α is computed
-     * per row inside the level kernel, planes not live at the same time are shared, and the
-     * caller's output planes serve as one of the two sets of level planes (below). */
-    const size_t NF = params->levels_auto ? 9 : 8;
+    /* 9 planes (10 with levels_auto), one of them touched only when β needs its own: first
+     * touching fresh memory costs (page faults, page clearing), so the demodulation factors are
+     * recomputed rather than kept, α is computed per row inside the level kernel, planes not
+     * live at the same time are shared, and the caller's output planes serve as one of the two
+     * sets of level planes (below). */
+    const size_t NF = params->levels_auto ? 10 : 9;
     const int ntile = (w + EAW_AUTO_TILE - 1) / EAW_AUTO_TILE;
     float *mem = alloc_planes(NF * n * sizeof(float));
     unsigned char *bytes = alloc_planes(3 * n + (size_t)ntile * h);
@@ -410,9 +413,9 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
         ib[c] = params->levels % 2 ? out[c] : mem + (size_t)c * n;
     }
     float *va = mem + 3 * n, *vb = mem + 4 * n, *valid = mem + 5 * n;
-    float *ipfoot = mem + 6 * n, *beta = mem + 7 * n;
+    float *ipfoot = mem + 6 * n, *beta = mem + 7 * n, *den = mem + 8 * n;
     /* The luminance is needed by the estimators (before level 0 writes ib) and by levels_auto. */
-    float *lum = params->levels_auto ? mem + 8 * n : ib[1];
+    float *lum = params->levels_auto ? mem + 9 * n : ib[1];
     unsigned char *fixed = bytes, *bg = bytes + n, *done = bytes + 2 * n, *active = bytes + 3 * n;
 
     /* Which terms run: an absent or (with skips) constant AOV is not evaluated. */
@@ -588,7 +591,8 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     if (pos)
         ffoot = ip_now ? eaw_auto_footprint(pos, valid, w, h, threads, ipfoot)
                        : eaw_auto_footprint_raw(pos, valid, w, h, threads, ipfoot);
-    if (!keep_ip) beta = ipfoot;
+    /* Without its own β plane, den takes that plane (pages never touched cost nothing). */
+    if (!keep_ip) den = beta, beta = ipfoot;
     if (vsrc != 1) {
         vsrc = est == 1 ? 2 : 3;
         if (est == 1)
@@ -680,7 +684,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     const float kclamp =
         sl < EAW_AUTO_SIGMA_L ? EAW_AUTO_CLAMP_K * (EAW_AUTO_SIGMA_L / sl) : EAW_AUTO_CLAMP_K;
     if (clamp_fireflies(ia, va, params->levels_auto ? lum : NULL, valid, w, h, threads, kclamp, vb,
-                        &nclamped) < 0)
+                        den, &nclamped) < 0)
         goto nomem;
 
     /* ε keeps the denominator positive where the variance is 0, relative to the image's level
@@ -692,6 +696,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     L.w = w;
     L.h = h;
     L.ok = valid;
+    L.den = den;
     L.b = beta;
     L.kn = log2e / (sn * sn);
     L.ipfoot = ipfoot;

@@ -13,3 +13,12 @@ void eaw_auto_blur3_row(const float *src, int w, int h, int y, float *v, float *
 {
     ak_blur_row(src, w, h, y, v, dst);
 }
+
+void eaw_auto_den_row(const float *ok, int w, int h, int y, float *v, float *den)
+{
+    float *d = den + (size_t)y * w;
+    const float *k = ok + (size_t)y * w;
+    ak_blur_row(ok, w, h, y, v, d);
+    for (int x = 0; x < w; x++)
+        d[x] = k[x] > 0 ? d[x] : 0.0f;
+}

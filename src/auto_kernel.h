@@ -29,6 +29,7 @@ typedef struct eaw_auto_level {
     const float *c[3];        /* demodulated colour of this level (finite) */
     const float *var;         /* its luminance variance (finite; 0 where ok is 0) */
     const float *ok;          /* 1 = filtered and a neighbour, 0 = neither */
+    const float *den;         /* g3x3(ok) where ok is 1, else 0: α's denominator (every level) */
     const float *b;           /* β per pixel, read only with the position term */
     const float *n[3], *p[3]; /* guide planes (finite); NULL = term off */
     float kn, kps;
@@ -47,13 +48,13 @@ typedef struct eaw_auto_level {
  * read rows y, y+s, y+2s; a refill at a block start two more). Instead of a pass and two planes
  * per level: the same values. */
 typedef struct eaw_auto_arows {
-    float *buf;       /* 5 rows of w floats, then 3 w + 2 of scratch; NULL when out of memory */
+    float *buf;       /* 5 rows of w floats, then 2 w + 2 of scratch; NULL when out of memory */
     long long row[5]; /* image row held by each slot, -1 = none */
 } eaw_auto_arows;
 
 static inline eaw_auto_arows eaw_auto_arows_new(long long w)
 {
-    eaw_auto_arows a = {malloc((size_t)(8 * w + 2) * sizeof(float)), {-1, -1, -1, -1, -1}};
+    eaw_auto_arows a = {malloc((size_t)(7 * w + 2) * sizeof(float)), {-1, -1, -1, -1, -1}};
     return a;
 }
 
@@ -75,11 +76,15 @@ void eaw_auto_level_reference(const eaw_auto_level *L, int threads);
 /* α of a row, computed by the row kernels (kept as -α, see ak_alpha_row): α = 0 where ok is 0, else
  * from g3x3(var) / den with den = g3x3(ok) (g3x3: the binomial 3x3 blur (1/4, 1/2, 1/4)^2, taps
  * outside the image dropped, so var / den is the blur over ok pixels renormalised: var is 0 where
- * ok is 0). */
+ * ok is 0). ok does not change between levels, so den is one plane that auto.c computes once
+ * (eaw_auto_den_row) where each level's α rows blurred ok again. */
 
 /* Row y of g3x3(src), unnormalised, into dst[0..w), through the caller's buffer v of w + 2
  * floats (auto_kernel.c; for passes that use the blur of a row at once). */
 void eaw_auto_blur3_row(const float *src, int w, int h, int y, float *v, float *dst);
+
+/* Row y of den (eaw_auto_level) from ok, through v (w + 2 floats). */
+void eaw_auto_den_row(const float *ok, int w, int h, int y, float *v, float *den);
 
 #ifdef EAW_AUTO_KERNEL_IMPL
 /*
@@ -118,7 +123,7 @@ static ALWAYS_INLINE void ak_blur_row(const float *src, int w, int h, int y, flo
         dst[x] = 0.25f * v[x] + 0.5f * v[x + 1] + 0.25f * v[x + 2];
 }
 
-/* Row y of α into ar, through scratch (3 w + 2 floats): den masked by ok, then α (above),
+/* Row y of α into ar, through scratch (2 w + 2 floats): from den and g3x3(var) (above),
  * stored as -α where ok is 1 and +0 where it is 0, so that its sign bit is ok and a tap needs
  * no ok(q) load of its own (α(p) α(q) is the same product; zero-filled lanes outside the image
  * read as not ok, as ok's did). Sign and select on the bits: -fno-signed-zeros is on here. */
@@ -126,12 +131,8 @@ static void ak_alpha_row(const eaw_auto_level *L, long long y, float *scratch, f
 {
     const float sqrt_log2e = 1.20112241f, sl = L->sl, eps = L->eps;
     const int w = L->w, h = L->h;
-    float *v = scratch, *g = v + w + 2, *e = g + w;
-    const float *k = L->ok + (size_t)y * w;
-    ak_blur_row(L->ok, w, h, (int)y, v, e);
-    AK_SIMD
-    for (int x = 0; x < w; x++)
-        e[x] = k[x] > 0 ? e[x] : 0.0f;
+    float *v = scratch, *g = v + w + 2;
+    const float *e = L->den + (size_t)y * w;
     ak_blur_row(L->var, w, h, (int)y, v, g);
     /* den >= 1/4 at an ok pixel (its own tap), 0 elsewhere. */
 #pragma omp simd
