@@ -218,6 +218,24 @@ static long long count_nonfinite(const float *const pl[3], size_t n, int threads
 eaw_result eaw_filter(const eaw_frame *frame, float *const out[3], const eaw_params *params,
                       eaw_report *report)
 {
+    return eaw_filter_ws(frame, out, params, report, NULL);
+}
+
+static eaw_result filter_checked(const eaw_frame *frame, float *const out[3],
+                                 const eaw_params *params, eaw_report *report, eaw_workspace *ws);
+
+eaw_result eaw_filter_ws(const eaw_frame *frame, float *const out[3], const eaw_params *params,
+                         eaw_report *report, eaw_workspace *ws)
+{
+    if (!eaw_ws_enter(ws)) return EAW_ERR_ARG; /* in use by another call */
+    eaw_result r = filter_checked(frame, out, params, report, ws);
+    eaw_ws_leave(ws);
+    return r;
+}
+
+static eaw_result filter_checked(const eaw_frame *frame, float *const out[3],
+                                 const eaw_params *params, eaw_report *report, eaw_workspace *ws)
+{
     if (!frame || !out || !params || !out[0] || !out[1] || !out[2]) return EAW_ERR_ARG;
     if (frame->width < 1 || frame->height < 1 || params->levels < 1 || params->levels > 30)
         return EAW_ERR_ARG;
@@ -246,7 +264,7 @@ eaw_result eaw_filter(const eaw_frame *frame, float *const out[3], const eaw_par
     }
     params = &pt;
     if (params->mode == EAW_MODE_AUTO) {
-        eaw_result ra = eaw_auto_filter(frame, out, params, report);
+        eaw_result ra = eaw_auto_filter(frame, out, params, report, ws);
         if (ra == EAW_OK && report) report->threads_used = params->threads;
         return ra;
     }
@@ -282,6 +300,7 @@ eaw_result eaw_filter(const eaw_frame *frame, float *const out[3], const eaw_par
     job.position =
         plane_set(frame->position) && isfinite(params->sigma_position) ? frame->position : NULL;
     job.out = out;
+    job.ws = ws;
 
     double t0 = now_seconds();
     job.nonfinite_in = -1;

@@ -185,11 +185,12 @@ eaw_result eaw_atrous_fast_run(eaw_job *job, eaw_row_fn row, eaw_tlog_fn tlog)
 {
     const int w = job->width, h = job->height, T = job->threads;
     const size_t n = (size_t)w * h;
-    float *tmp = malloc(3 * n * sizeof(float));
+    float *tmp = eaw_ws_get(job->ws, EAW_WS_LIT_TMP, 3 * n * sizeof(float));
     int *order = malloc((size_t)h * sizeof(int));
     unsigned char *flags = NULL;
     float *clean = NULL; /* 3 clean colour planes + the ok plane, when colour has non-finite */
-    float *guide = job->color_log ? malloc(3 * n * sizeof(float)) : NULL; /* T(c_i) */
+    float *guide = job->color_log ? eaw_ws_get(job->ws, EAW_WS_LIT_GUIDE, 3 * n * sizeof(float))
+                                  : NULL; /* T(c_i) */
     eaw_result r = EAW_OK;
     if (!tmp || !order || (job->color_log && !guide)) {
         r = EAW_ERR_NOMEM;
@@ -298,8 +299,8 @@ eaw_result eaw_atrous_fast_run(eaw_job *job, eaw_row_fn row, eaw_tlog_fn tlog)
 done:
     free(flags);
     free(clean);
-    free(guide);
-    free(tmp);
+    eaw_ws_put(job->ws, guide);
+    eaw_ws_put(job->ws, tmp);
     free(order);
     return r;
 }

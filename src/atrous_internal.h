@@ -6,6 +6,26 @@
 
 #include <stdlib.h>
 
+/* Scratch blocks of eaw_workspace (workspace.c): one slot per allocation of a call. */
+enum {
+    EAW_WS_AUTO_PLANES,
+    EAW_WS_AUTO_BYTES,
+    EAW_WS_AUTO_GUIDES,
+    EAW_WS_LIT_TMP,
+    EAW_WS_LIT_GUIDE,
+    EAW_WS_SLOTS
+};
+/* A block of at least bytes for slot: the workspace's (kept by it), or with ws NULL a fresh
+ * one that eaw_ws_put frees; NULL when out of memory. Contents are unspecified. */
+void *eaw_ws_get(eaw_workspace *ws, int slot, size_t bytes);
+void eaw_ws_put(eaw_workspace *ws, void *block);
+/* 1 when the call may use ws (NULL, or not in use by another call); eaw_ws_leave releases it. */
+int eaw_ws_enter(eaw_workspace *ws);
+void eaw_ws_leave(eaw_workspace *ws);
+/* A fresh block for planes (huge-page aligned from 2 MiB); *got (may be NULL) the bytes
+ * allocated. */
+void *eaw_alloc_planes(size_t bytes, size_t *got);
+
 /* One filter run after argument checking. A guide plane set is NULL when its term is off
  * (AOV absent or σ = INFINITY); then that term is not evaluated at all. */
 typedef struct eaw_job {
@@ -18,6 +38,7 @@ typedef struct eaw_job {
     double sigma_c, sigma_n, sigma_p;
     float *const *out;
     long long nonfinite_in; /* set by a path that counts them while it runs; else -1 */
+    eaw_workspace *ws;      /* NULL: scratch is allocated and freed by the call */
 } eaw_job;
 
 /* The literal reference loop (atrous.c). */

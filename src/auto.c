@@ -7,7 +7,6 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/mman.h>
 #include <time.h>
 
 #include "atrous_internal.h"
@@ -59,21 +58,6 @@ static double now_s(void)
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-/* The planes: ~100 MB at 1080p, fresh pages on every call. In 4 KiB pages their first touch
- * took about a third of the set-up passes' time (26k page faults); 2 MiB-aligned and advised
- * for transparent huge pages it is ~50 faults (Linux; elsewhere an ordinary allocation). */
-static void *alloc_planes(size_t bytes)
-{
-    const size_t huge = (size_t)1 << 21;
-    if (bytes < huge) return malloc(bytes ? bytes : 1);
-    bytes = (bytes + huge - 1) & ~(huge - 1);
-    void *m = aligned_alloc(huge, bytes);
-#ifdef MADV_HUGEPAGE
-    if (m) madvise(m, bytes, MADV_HUGEPAGE); /* advice only: failure changes nothing */
-#endif
-    return m;
 }
 
 /* isfinite() without a branch (the pixel loops vectorise). */
@@ -373,7 +357,7 @@ static int clamp_fireflies(float *const c[3], float *va, float *lum, const float
 }
 
 eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const eaw_params *params,
-                           eaw_report *report)
+                           eaw_report *report, eaw_workspace *ws)
 {
     const int w = frame->width, h = frame->height;
     const size_t n = (size_t)w * (size_t)h;
@@ -395,8 +379,8 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
      * sets of level planes (below). */
     const size_t NF = params->levels_auto ? 10 : 9;
     const int ntile = (w + EAW_AUTO_TILE - 1) / EAW_AUTO_TILE;
-    float *mem = alloc_planes(NF * n * sizeof(float));
-    unsigned char *bytes = alloc_planes(3 * n + (size_t)ntile * h);
+    float *mem = eaw_ws_get(ws, EAW_WS_AUTO_PLANES, NF * n * sizeof(float));
+    unsigned char *bytes = eaw_ws_get(ws, EAW_WS_AUTO_BYTES, 3 * n + (size_t)ntile * h);
     int *order = malloc((size_t)h * sizeof *order);
     /* Allocated further on; every exit goes through done:, which frees them all. */
     float *gcopy = NULL, *ones = NULL;
@@ -559,7 +543,7 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
      * are already excluded, are replaced by 0 in private copies. */
     const float *nrm_s[3], *pos_s[3];
     if (nbadg) {
-        gcopy = alloc_planes(6 * n * sizeof(float));
+        gcopy = eaw_ws_get(ws, EAW_WS_AUTO_GUIDES, 6 * n * sizeof(float));
         if (!gcopy) goto nomem;
         for (int c = 0; c < 3; c++) {
             float *dn = gcopy + (size_t)c * n, *dp = gcopy + (size_t)(3 + c) * n;
@@ -823,9 +807,9 @@ done:
     free(rowsum);
     free(ones);
     free(repidx);
-    free(gcopy);
-    free(mem);
-    free(bytes);
+    eaw_ws_put(ws, gcopy);
+    eaw_ws_put(ws, mem);
+    eaw_ws_put(ws, bytes);
     free(order);
     return res;
 }

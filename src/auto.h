@@ -45,9 +45,10 @@ static inline float eaw_luma(float r, float g, float b)
     return 0.2126f * r + 0.7152f * g + 0.0722f * b;
 }
 
-/* EAW_MODE_AUTO behind eaw_filter (arguments already checked there, params->threads > 0). */
+/* EAW_MODE_AUTO behind eaw_filter_ws (arguments already checked there, params->threads > 0;
+ * scratch from ws, which may be NULL). */
 eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const eaw_params *params,
-                           eaw_report *report);
+                           eaw_report *report, eaw_workspace *ws);
 
 /* Demodulation factor of one albedo sample: max(a, EAW_AUTO_ALBEDO_EPS). Illumination is
  * colour / factor, and the result is multiplied back by the same factor, so a constant

@@ -429,12 +429,12 @@ eaw_result eaw_denoise_filter(eaw_denoise_job *j, char *err, size_t errlen, cons
     eaw_result r;
     if (o->passes) {
         r = eaw_passes_run(&j->passes, &j->frame, (const float *const *)j->emission, &o->params,
-                           o->pass_sigma, j->out, &st->passes, &st->report, err, errlen);
+                           o->pass_sigma, o->ws, j->out, &st->passes, &st->report, err, errlen);
         if (r != EAW_OK) return r;
         st->t_filter = now() - t1;
         return EAW_OK;
     }
-    r = eaw_filter(&j->frame, j->out, &o->params, &st->report);
+    r = eaw_filter_ws(&j->frame, j->out, &o->params, &st->report, o->ws);
     if (r != EAW_OK) {
         snprintf(err, errlen, "filter failed: %s", eaw_result_string(r));
         return r;

@@ -32,6 +32,7 @@ typedef struct eaw_denoise_opts {
     /* --passes (passes.h): filter Blender's light passes apart, recombine them into the colour. */
     int passes;
     float pass_sigma[EAW_LIGHT_COUNT]; /* --pass-sigma; 0 = the mode's colour sigma */
+    eaw_workspace *ws; /* scratch kept between filter calls (a sequence's frames); NULL = none */
 } eaw_denoise_opts;
 
 void eaw_denoise_opts_default(eaw_denoise_opts *o);

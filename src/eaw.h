@@ -6,7 +6,7 @@
  *               padding. The caller owns every plane it passes in and every output plane; the
  *               library keeps no pointer after a call returns and allocates only scratch memory
  *               that it frees before returning (about 7 planes of width*height floats in literal
- *               mode).
+ *               mode), unless the caller hands it an eaw_workspace to keep it in.
  *   Threads:    no global state is written after the first call; eaw_filter() may run on
  *               different frames from several threads at once. Each call uses OpenMP internally
  *               (params.threads, 0 = OpenMP's default); results are bit-identical for any
@@ -105,6 +105,18 @@ typedef struct eaw_params {
 
 void eaw_params_default(eaw_params *p);
 
+/* Scratch memory kept between calls. eaw_filter allocates its scratch planes (about 9 planes of
+ * width*height floats in auto mode, 3 in literal mode) and frees them before returning; fresh
+ * pages from the system are zeroed on first touch, which in a loop over frames or light passes
+ * is a tenth of auto mode's filter time at 1080p. eaw_filter_ws with a workspace takes its
+ * scratch from the workspace instead and leaves it there, grown to the largest call so far, for
+ * the next call; results are bit-identical with or without one. A workspace serves one call at a
+ * time: a call that finds it in use by another returns EAW_ERR_ARG (use one per thread). */
+typedef struct eaw_workspace eaw_workspace;
+eaw_result eaw_workspace_new(eaw_workspace **ws);    /* EAW_ERR_ARG for NULL, EAW_ERR_NOMEM */
+void eaw_workspace_free(eaw_workspace *ws);          /* NULL is ignored */
+size_t eaw_workspace_bytes(const eaw_workspace *ws); /* memory it holds now (0 for NULL) */
+
 /* With threads 0, eaw_filter uses at most one thread per this many pixels. */
 #define EAW_PIXELS_PER_THREAD 16384
 
@@ -154,6 +166,9 @@ typedef struct eaw_report {
  * report may be NULL. Thread safe: calls on different frames may run concurrently. */
 eaw_result eaw_filter(const eaw_frame *frame, float *const out[3], const eaw_params *params,
                       eaw_report *report);
+/* The same with its scratch from ws (NULL: as eaw_filter; see eaw_workspace). */
+eaw_result eaw_filter_ws(const eaw_frame *frame, float *const out[3], const eaw_params *params,
+                         eaw_report *report, eaw_workspace *ws);
 
 /* The best ISA this CPU supports (never EAW_ISA_AUTO). */
 eaw_isa eaw_isa_detect(void);

@@ -243,10 +243,34 @@ static int all_zero(const float *const p[3], size_t n)
     return 1;
 }
 
+static eaw_result run_passes(eaw_passes *ps, const eaw_frame *guides,
+                             const float *const emission[3], const eaw_params *params,
+                             const float sigma[EAW_LIGHT_COUNT], eaw_workspace *ws,
+                             float *const combined[3], eaw_passes_report *rep, eaw_report *first,
+                             char *err, size_t errlen);
+
 eaw_result eaw_passes_run(eaw_passes *ps, const eaw_frame *guides, const float *const emission[3],
                           const eaw_params *params, const float sigma[EAW_LIGHT_COUNT],
-                          float *const combined[3], eaw_passes_report *rep, eaw_report *first,
-                          char *err, size_t errlen)
+                          eaw_workspace *ws, float *const combined[3], eaw_passes_report *rep,
+                          eaw_report *first, char *err, size_t errlen)
+{
+    /* Up to eight filter calls on one frame: their scratch planes are allocated once. */
+    eaw_workspace *own = NULL;
+    if (!ws && eaw_workspace_new(&own) != EAW_OK) {
+        snprintf(err, errlen, "out of memory");
+        return EAW_ERR_NOMEM;
+    }
+    eaw_result r = run_passes(ps, guides, emission, params, sigma, ws ? ws : own, combined, rep,
+                              first, err, errlen);
+    eaw_workspace_free(own);
+    return r;
+}
+
+static eaw_result run_passes(eaw_passes *ps, const eaw_frame *guides,
+                             const float *const emission[3], const eaw_params *params,
+                             const float sigma[EAW_LIGHT_COUNT], eaw_workspace *ws,
+                             float *const combined[3], eaw_passes_report *rep, eaw_report *first,
+                             char *err, size_t errlen)
 {
     double t0 = now();
     const size_t n = (size_t)guides->width * (size_t)guides->height;
@@ -305,7 +329,7 @@ eaw_result eaw_passes_run(eaw_passes *ps, const eaw_frame *guides, const float *
         }
         eaw_report r;
         memset(&r, 0, sizeof r);
-        eaw_result res = eaw_filter(&fr, ps->out[k], &p, &r);
+        eaw_result res = eaw_filter_ws(&fr, ps->out[k], &p, &r, ws);
         if (res != EAW_OK) {
             free(mask);
             snprintf(err, errlen, "filtering %s failed: %s", ps->light[k].pass,

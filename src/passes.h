@@ -95,11 +95,12 @@ eaw_result eaw_passes_check(const eaw_passes *ps, const float *const color[3],
 /* Filters every present, non-empty pass with guides' normal/position/background and params
  * (sigma[k] > 0 replaces the mode's colour sigma for pass k), then writes
  * Σ_g Col_g·(Dir_g + Ind_g) + emission into combined (emission planes may be NULL). first
- * (may be NULL) gets the eaw_report of the first pass filtered. */
+ * (may be NULL) gets the eaw_report of the first pass filtered. The passes share ws's scratch
+ * (NULL: a workspace of their own for the call). */
 eaw_result eaw_passes_run(eaw_passes *ps, const eaw_frame *guides, const float *const emission[3],
                           const eaw_params *params, const float sigma[EAW_LIGHT_COUNT],
-                          float *const combined[3], eaw_passes_report *rep, eaw_report *first,
-                          char *err, size_t errlen);
+                          eaw_workspace *ws, float *const combined[3], eaw_passes_report *rep,
+                          eaw_report *first, char *err, size_t errlen);
 
 /* The filtered plane that replaces channel chan of part in the output, or NULL. */
 const float *eaw_passes_output(const eaw_passes *ps, int part, int chan);

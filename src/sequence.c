@@ -566,13 +566,18 @@ eaw_result eaw_sequence_run(const eaw_seq_opts *o, eaw_seq_summary *sum, char *e
         }
         goto restore;
     }
-    /* Stage 2, here: the filter, with all the OpenMP threads asked for. */
+    /* Stage 2, here: the filter, with all the OpenMP threads asked for, and one workspace for
+     * every frame (its scratch planes are allocated once; without it, the frames run as
+     * well). */
+    eaw_workspace *ws = NULL;
+    if (eaw_workspace_new(&ws) != EAW_OK) ws = NULL;
     job *j;
     while ((j = q_pop(&r.q_read))) {
         if (j->state == J_READY) {
             if (stop_signal) {
                 j->state = J_ABANDONED;
             } else {
+                j->o.ws = ws;
                 eaw_result fe = eaw_denoise_filter(j->dj, j->err, sizeof j->err, &j->errfile);
                 j->state = fe == EAW_OK ? J_FILTERED : J_FAILED;
             }
@@ -582,6 +587,7 @@ eaw_result eaw_sequence_run(const eaw_seq_opts *o, eaw_seq_summary *sum, char *e
         q_push(&r.q_filtered, j);
     }
     q_close(&r.q_filtered);
+    eaw_workspace_free(ws);
     pthread_join(rt, NULL);
     pthread_join(wt, NULL);
     clear_progress(&r);

@@ -70,7 +70,8 @@ static void run(int mode, int no_skip, float *comb[3], eaw_passes_report *rep)
     p.threads = 1;
     memset(rep, 0, sizeof *rep);
     char err[256];
-    CHECK(eaw_passes_run(&ps, &guides, em, &p, NULL, comb, rep, NULL, err, sizeof err) == EAW_OK);
+    CHECK(eaw_passes_run(&ps, &guides, em, &p, NULL, NULL, comb, rep, NULL, err, sizeof err) ==
+          EAW_OK);
     /* The reference: Blender's formula summed directly, in double. */
     for (int c = 0; c < 3; c++)
         for (int i = 0; i < N; i++) {

@@ -1,5 +1,6 @@
 /* bench_auto.c: literal mode over an oracle sigma grid against auto mode, on the tracer scenes:
  * relMSE and SSIM against the references, and filter times. */
+#include <malloc.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -128,9 +129,10 @@ static int run(const eaw_frame *fr, const eaw_params *p, float *out[3], eaw_repo
 }
 
 /* Auto-mode variants from "key=value,key=value" (levels, sl, sn, kp, est, lauto, noalb, novar,
- * noskip, falb): noalb 1 leaves the albedo out of the frame, novar 1 the variance AOV (so that
- * auto mode estimates the variance, as for a Blender file), both as bits of *noalb; falb 1 is
- * force_albedo (no detail test). */
+ * noskip, falb, ws): noalb 1 leaves the albedo out of the frame, novar 1 the variance AOV (so that
+ * auto mode estimates the variance, as for a Blender file), ws 1 (--time-1080 only) runs auto
+ * mode with one eaw_workspace kept across the rounds, as a sequence of frames does, all as bits
+ * of *noalb; falb 1 is force_albedo (no detail test). */
 static void apply_variant(const char *v, eaw_params *p, int *noalb)
 {
     char buf[256];
@@ -151,6 +153,7 @@ static void apply_variant(const char *v, eaw_params *p, int *noalb)
         if (!strcmp(tok, "novar")) *noalb = (*noalb & ~2) | ((int)x != 0) << 1;
         if (!strcmp(tok, "noskip")) p->no_skip = (int)x;
         if (!strcmp(tok, "falb")) p->force_albedo = (int)x;
+        if (!strcmp(tok, "ws")) *noalb = (*noalb & ~4) | ((int)x != 0) << 2;
     }
 }
 
@@ -195,7 +198,7 @@ static void print_load(const char *when)
 /* 1080p timing: literal (EAW_ISA_AUTO, the same 5 levels) and each auto variant run in turn,
  * reps rounds, so that the machine's load hits all of them alike; medians of wall and CPU
  * (all threads) seconds, and the median of the per-round ratios. */
-static int time_1080(const char *dir, const char *const *variants, int nvar, int reps)
+static int time_1080(const char *dir, const char *const *variants, int nvar, int reps, int cold)
 {
     char path[512];
     snprintf(path, sizeof path, "%s/atrium_1080p_4spp.exr", dir);
@@ -207,9 +210,11 @@ static int time_1080(const char *dir, const char *const *variants, int nvar, int
     if (reps < 1) reps = 1;
     if (reps > MAXR) reps = MAXR;
     static double wall[MAXV][MAXR], cpu[MAXV][MAXR], ratio[MAXV][MAXR];
+    eaw_workspace *ws[MAXV] = {NULL};
     int lv[MAXV] = {0};
     eaw_isa isa[MAXV];
-    printf("1080p timing (%dx%d, 5 levels, %d interleaved rounds, medians)\n", m.w, m.h, reps);
+    printf("1080p timing (%dx%d, 5 levels, %d interleaved rounds, medians%s)\n", m.w, m.h, reps,
+           cold ? "; cold: the heap trimmed before every call, as in a single-frame run" : "");
     print_load("start");
     for (int r = 0; r < reps; r++)
         for (int v = 0; v <= nvar; v++) {
@@ -227,9 +232,13 @@ static int time_1080(const char *dir, const char *const *variants, int nvar, int
             }
             frame_of(&m, &fr, !(noalb & 1));
             if (noalb & 2) fr.variance = NULL;
+            if ((noalb & 4) && !ws[v] && eaw_workspace_new(&ws[v]) != EAW_OK) return 1;
+            /* Cold: scratch memory comes fresh from the system, zeroed on first touch, for
+             * literal mode too (its planes otherwise come back from the heap). */
+            if (cold) malloc_trim(0);
             eaw_report rep;
             double c0 = cpu_s(), t0 = now_s();
-            if (eaw_filter(&fr, o, &p, &rep) != EAW_OK) return 1;
+            if (eaw_filter_ws(&fr, o, &p, &rep, ws[v]) != EAW_OK) return 1;
             wall[v][r] = now_s() - t0;
             cpu[v][r] = cpu_s() - c0;
             ratio[v][r] = wall[v][r] / wall[0][r];
@@ -248,6 +257,8 @@ static int time_1080(const char *dir, const char *const *variants, int nvar, int
     }
     for (int c = 0; c < 3; c++)
         free(o[c]);
+    for (int v = 0; v <= nvar; v++)
+        eaw_workspace_free(ws[v]);
     return 0;
 }
 
@@ -323,7 +334,7 @@ int main(int argc, char **argv)
     const char *scenes = "box,atrium,shadows,sky,glossy";
     const char *spps = "1,4,16";
     const char *variants[16] = {""};
-    int nvar = 1, grid = 1, time1080 = 0, given = 0, reps = 7, skips = 0;
+    int nvar = 1, grid = 1, time1080 = 0, given = 0, reps = 7, skips = 0, cold = 0;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--dir") && i + 1 < argc)
             dir = argv[++i];
@@ -338,18 +349,20 @@ int main(int argc, char **argv)
             grid = 0;
         else if (!strcmp(argv[i], "--time-1080"))
             time1080 = 1;
+        else if (!strcmp(argv[i], "--cold"))
+            cold = 1;
         else if (!strcmp(argv[i], "--skips"))
             skips = 1;
         else if (!strcmp(argv[i], "--reps") && i + 1 < argc)
             reps = atoi(argv[++i]);
         else {
-            fprintf(stderr,
-                    "usage: bench_auto [--dir D] [--scenes a,b] [--spp 1,4,16] "
-                    "[--variant k=v,...]... [--no-grid] [--time-1080] [--skips] [--reps N]\n");
+            fprintf(stderr, "usage: bench_auto [--dir D] [--scenes a,b] [--spp 1,4,16] "
+                            "[--variant k=v,...]... [--no-grid] [--time-1080 [--cold]] [--skips] "
+                            "[--reps N]\n");
             return 2;
         }
     }
-    if (time1080) return time_1080(dir, variants, nvar, reps);
+    if (time1080) return time_1080(dir, variants, nvar, reps, cold);
     if (skips) return skips_table(dir, scenes, spps, reps);
 
     printf("%-8s %4s %10s %10s %10s %8s %8s  %s\n", "scene", "spp", "input", "lit.best", "auto",

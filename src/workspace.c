@@ -1,0 +1,92 @@
+/* workspace.c: scratch memory that eaw_filter_ws keeps between calls (eaw_workspace). */
+#include <stdatomic.h>
+#include <stdlib.h>
+#include <sys/mman.h>
+
+#include "atrous_internal.h"
+
+/*
+ * Auto mode at 1080p takes about 70 MB of scratch planes per call. Fresh from the system they are
+ * zeroed by the kernel on first touch, which cost auto mode about a tenth of its filter time in a
+ * loop over frames, while literal mode's smaller planes came back from the C library's heap
+ * already mapped (tests/bench/auto, --time-1080 with and without a workspace). A workspace keeps
+ * each slot's block for the next call instead; the values a call computes never depend on what
+ * a block held before (every plane is written before it is read).
+ */
+struct eaw_workspace {
+    void *block[EAW_WS_SLOTS];
+    size_t size[EAW_WS_SLOTS];
+    atomic_flag busy; /* set while a call uses it */
+};
+
+eaw_result eaw_workspace_new(eaw_workspace **ws)
+{
+    if (!ws) return EAW_ERR_ARG;
+    *ws = calloc(1, sizeof **ws);
+    if (!*ws) return EAW_ERR_NOMEM;
+    atomic_flag_clear(&(*ws)->busy);
+    return EAW_OK;
+}
+
+void eaw_workspace_free(eaw_workspace *ws)
+{
+    if (!ws) return;
+    for (int i = 0; i < EAW_WS_SLOTS; i++)
+        free(ws->block[i]);
+    free(ws);
+}
+
+size_t eaw_workspace_bytes(const eaw_workspace *ws)
+{
+    size_t b = 0;
+    for (int i = 0; ws && i < EAW_WS_SLOTS; i++)
+        b += ws->size[i];
+    return b;
+}
+
+int eaw_ws_enter(eaw_workspace *ws)
+{
+    return !ws || !atomic_flag_test_and_set(&ws->busy);
+}
+
+void eaw_ws_leave(eaw_workspace *ws)
+{
+    if (ws) atomic_flag_clear(&ws->busy);
+}
+
+/* Planes of 2 MiB and more are 2 MiB-aligned and advised for transparent huge pages: in 4 KiB
+ * pages their first touch took about a third of auto mode's set-up passes (26k page faults at
+ * 1080p); in huge pages it is ~50 faults (Linux; elsewhere an ordinary allocation). */
+void *eaw_alloc_planes(size_t bytes, size_t *got)
+{
+    const size_t huge = (size_t)1 << 21;
+    if (bytes < huge) {
+        if (got) *got = bytes;
+        return malloc(bytes ? bytes : 1);
+    }
+    bytes = (bytes + huge - 1) & ~(huge - 1);
+    void *m = aligned_alloc(huge, bytes);
+#ifdef MADV_HUGEPAGE
+    if (m) madvise(m, bytes, MADV_HUGEPAGE); /* advice only: failure changes nothing */
+#endif
+    if (got) *got = bytes;
+    return m;
+}
+
+void *eaw_ws_get(eaw_workspace *ws, int slot, size_t bytes)
+{
+    /* Without a workspace each mode allocates as it always did: auto's planes huge-page
+     * aligned, literal's from malloc (which a loop over frames gets back from the heap). */
+    if (!ws)
+        return slot < EAW_WS_LIT_TMP ? eaw_alloc_planes(bytes, NULL) : malloc(bytes ? bytes : 1);
+    if (ws->block[slot] && ws->size[slot] >= bytes) return ws->block[slot];
+    free(ws->block[slot]);
+    ws->block[slot] = eaw_alloc_planes(bytes, &ws->size[slot]);
+    if (!ws->block[slot]) ws->size[slot] = 0;
+    return ws->block[slot];
+}
+
+void eaw_ws_put(eaw_workspace *ws, void *block)
+{
+    if (!ws) free(block);
+}
