@@ -1,6 +1,8 @@
 # mk/auto.part.mk: tests/bench/auto: literal over an oracle sigma grid against --mode auto on the
 # tracer scenes (needs `make testdata`). `make bench-auto` prints relMSE/SSIM tables, the 1080p
-# time of literal and auto side by side, and the time and error of each skip.
+# time of literal and auto side by side (scratch as each allocates it, with an eaw_workspace kept
+# across calls as a sequence does, and cold as a single-frame run meets it), and the time and
+# error of each skip.
 BENCH_AUTO = $(BUILD)/bench_auto
 BENCH_AUTO_ARGS ?=
 
@@ -12,7 +14,8 @@ $(BENCH_AUTO): tests/bench/auto/bench_auto.c $(LIBA)
 bench: bench-auto
 bench-auto: $(BENCH_AUTO) | testdata
 	nice -n 10 $(BENCH_AUTO) --dir $(TESTDATA) $(BENCH_AUTO_ARGS)
-	nice -n 10 $(BENCH_AUTO) --dir $(TESTDATA) --time-1080
+	nice -n 10 $(BENCH_AUTO) --dir $(TESTDATA) --time-1080 --reps 11 --variant '' --variant ws=1
+	nice -n 10 $(BENCH_AUTO) --dir $(TESTDATA) --time-1080 --reps 11 --cold
 	nice -n 10 $(BENCH_AUTO) --dir $(TESTDATA) --skips
 
 # The auto-mode level kernel vectorises (exp polynomial, fminf, fabsf) only without errno/trap
