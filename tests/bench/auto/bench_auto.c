@@ -198,7 +198,8 @@ static void print_load(const char *when)
 /* 1080p timing: literal (EAW_ISA_AUTO, the same 5 levels) and each auto variant run in turn,
  * reps rounds, so that the machine's load hits all of them alike; medians of wall and CPU
  * (all threads) seconds, and the median of the per-round ratios. */
-static int time_1080(const char *dir, const char *const *variants, int nvar, int reps, int cold)
+static int time_1080(const char *dir, const char *const *variants, int nvar, int reps, int cold,
+                     int threads)
 {
     char path[512];
     snprintf(path, sizeof path, "%s/atrium_1080p_4spp.exr", dir);
@@ -213,13 +214,16 @@ static int time_1080(const char *dir, const char *const *variants, int nvar, int
     eaw_workspace *ws[MAXV] = {NULL};
     int lv[MAXV] = {0};
     eaw_isa isa[MAXV];
-    printf("1080p timing (%dx%d, 5 levels, %d interleaved rounds, medians%s)\n", m.w, m.h, reps,
-           cold ? "; cold: the heap trimmed before every call, as in a single-frame run" : "");
+    char nth[32] = "all threads";
+    if (threads) snprintf(nth, sizeof nth, "%d thread%s", threads, threads > 1 ? "s" : "");
+    printf("1080p timing (%dx%d, 5 levels, %d interleaved rounds, medians, %s%s)\n", m.w, m.h, reps,
+           nth, cold ? "; cold: the heap trimmed before every call, as in a single-frame run" : "");
     print_load("start");
     for (int r = 0; r < reps; r++)
         for (int v = 0; v <= nvar; v++) {
             eaw_params p;
             eaw_params_default(&p);
+            p.threads = threads;
             eaw_frame fr;
             int noalb = 0;
             if (v == 0) {
@@ -334,7 +338,7 @@ int main(int argc, char **argv)
     const char *scenes = "box,atrium,shadows,sky,glossy";
     const char *spps = "1,4,16";
     const char *variants[16] = {""};
-    int nvar = 1, grid = 1, time1080 = 0, given = 0, reps = 7, skips = 0, cold = 0;
+    int nvar = 1, grid = 1, time1080 = 0, given = 0, reps = 7, skips = 0, cold = 0, threads = 0;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--dir") && i + 1 < argc)
             dir = argv[++i];
@@ -351,18 +355,22 @@ int main(int argc, char **argv)
             time1080 = 1;
         else if (!strcmp(argv[i], "--cold"))
             cold = 1;
+        else if (!strcmp(argv[i], "--threads") && i + 1 < argc)
+            threads = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--skips"))
             skips = 1;
         else if (!strcmp(argv[i], "--reps") && i + 1 < argc)
             reps = atoi(argv[++i]);
         else {
-            fprintf(stderr, "usage: bench_auto [--dir D] [--scenes a,b] [--spp 1,4,16] "
-                            "[--variant k=v,...]... [--no-grid] [--time-1080 [--cold]] [--skips] "
-                            "[--reps N]\n");
+            fprintf(
+                stderr,
+                "usage: bench_auto [--dir D] [--scenes a,b] [--spp 1,4,16] "
+                "[--variant k=v,...]... [--no-grid] [--time-1080 [--cold] [--threads N]] [--skips] "
+                "[--reps N]\n");
             return 2;
         }
     }
-    if (time1080) return time_1080(dir, variants, nvar, reps, cold);
+    if (time1080) return time_1080(dir, variants, nvar, reps, cold, threads);
     if (skips) return skips_table(dir, scenes, spps, reps);
 
     printf("%-8s %4s %10s %10s %10s %8s %8s  %s\n", "scene", "spp", "input", "lit.best", "auto",
