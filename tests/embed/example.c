@@ -38,13 +38,29 @@ int main(void)
         fprintf(stderr, "eaw_filter: %s\n", eaw_result_string(r));
         return 1;
     }
+    /* A host filtering many frames keeps one workspace for them: the same bits. */
+    static float again[3][W * H];
+    float *const o2[3] = {again[0], again[1], again[2]};
+    eaw_workspace *ws = NULL;
+    if (eaw_workspace_new(&ws) != EAW_OK) return 1;
+    for (int k = 0; k < 2 && r == EAW_OK; k++)
+        r = eaw_filter_ws(&f, o2, &p, NULL, ws);
+    eaw_workspace_free(ws);
+    for (int i = 0; i < W * H && r == EAW_OK; i++)
+        if (again[0][i] != out[0][i] || again[1][i] != out[1][i] || again[2][i] != out[2][i]) {
+            fprintf(stderr, "eaw_filter_ws: pixel %d differs from eaw_filter\n", i);
+            return 1;
+        }
+    if (r != EAW_OK) {
+        fprintf(stderr, "eaw_filter_ws: %s\n", eaw_result_string(r));
+        return 1;
+    }
     double e_in = 0, e_out = 0;
     for (int i = 0; i < W * H; i++) {
         e_in += (col[0][i] - clean[i]) * (col[0][i] - clean[i]);
         e_out += (out[0][i] - clean[i]) * (out[0][i] - clean[i]);
     }
-    printf("libeaw %s (header %s), isa %s: rmse %.5f -> %.5f\n", eaw_version(),
-           EAW_VERSION_STRING, eaw_isa_name(rep.isa_used), sqrt(e_in / (W * H)),
-           sqrt(e_out / (W * H)));
+    printf("libeaw %s (header %s), isa %s: rmse %.5f -> %.5f\n", eaw_version(), EAW_VERSION_STRING,
+           eaw_isa_name(rep.isa_used), sqrt(e_in / (W * H)), sqrt(e_out / (W * H)));
     return e_out < 0.25 * e_in ? 0 : 1;
 }
