@@ -591,9 +591,11 @@ eaw_result eaw_auto_filter(const eaw_frame *frame, float *const out[3], const ea
     if (!keep_ip) beta = ipfoot;
     if (vsrc != 1) {
         vsrc = est == 1 ? 2 : 3;
-        if (est == 1)
-            eaw_auto_var_moments_isa(lum, valid, nrm, pos, ipfoot, w, h, threads, isa_used, va);
-        else
+        if (est == 1) {
+            if (eaw_auto_var_moments_isa(lum, valid, nrm, pos, ipfoot, w, h, threads, isa_used,
+                                         va) != EAW_OK)
+                goto nomem;
+        } else
             eaw_auto_var_mad(lum, valid, w, h, threads, va);
     }
     /* Noise-free pixels: zero variance all around (only when the variance is measured). A

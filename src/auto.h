@@ -22,6 +22,11 @@ extern "C" {
  * defaults before the symmetric kernel, kept apart so the estimator is tuned on its own. */
 #define EAW_AUTO_MOMENTS_SIGMA_N 0.25f
 #define EAW_AUTO_MOMENTS_POS_SCALE 2.0f
+/* The estimate's cap against edges and highlights (eaw_auto_var_moments): tile side in pixels
+ * and the multiple of the tile's Gaussian-equivalent variance. Chosen by the bench without the
+ * variance AOV (figures in eawdenoise(1), AUTO MODE: Variance). */
+#define EAW_AUTO_VAR_TILE 64
+#define EAW_AUTO_VAR_CAP 8.0
 /* Firefly clamp (auto.c): noise deviations above the 5x5 neighbours' mean. Without it
  * auto/literal was 0.220/0.298/0.307 at 1/4/16 spp; 3x3 window k 1.5: 0.171/0.284/0.293, 2:
  * 0.167/0.274/0.286, 3: 0.176/0.269/0.284; 5x5 (with sqrt(step)) k 2.5: 0.170/0.259/0.271, 3:
@@ -57,17 +62,22 @@ static inline float eaw_demod_factor(float a)
     return a >= EAW_AUTO_ALBEDO_EPS ? a : EAW_AUTO_ALBEDO_EPS; /* NaN -> eps too */
 }
 
-/* Per-pixel variance of lum[] from local moments: a 5x5 window whose pixels are weighted by
- * valid[q] (0/1) and the guide similarity wg (NULL = 1), with the unbiased correction of
- * weighted samples. Pixels with valid 0 get 0. */
-void eaw_auto_var_moments(const float *lum, const float *valid, const float *const normal[3],
-                          const float *const position[3], const float *ipfoot, int width,
-                          int height, int threads, float *var);
+/* Per-pixel variance of lum[] without a variance AOV, from local moments of a high-passed
+ * luminance (auto_estimate.c): r(p) = l(p) minus its guided 3x3 binomial mean (neighbours
+ * weighted by valid[q] (0/1) and the guide similarity, NULL guides = 1), g(p) the gain of that
+ * high-pass on unit white noise; var = sum k r^2 / sum k g over the 5x5 binomial k, capped per
+ * EAW_AUTO_VAR_TILE tile at EAW_AUTO_VAR_CAP times the Gaussian-equivalent variance of the
+ * tile's 0.9 quantile of r^2 / g. Pixels with valid 0 get 0. EAW_ERR_NOMEM if its scratch
+ * (two planes) cannot be allocated. */
+eaw_result eaw_auto_var_moments(const float *lum, const float *valid, const float *const normal[3],
+                                const float *const position[3], const float *ipfoot, int width,
+                                int height, int threads, float *var);
 /* The same with the row loop compiled for isa (EAW_ISA_AUTO: the CPU's best; REFERENCE and
  * SCALAR: baseline SSE2); every ISA gives the same bits. */
-void eaw_auto_var_moments_isa(const float *lum, const float *valid, const float *const normal[3],
-                              const float *const position[3], const float *ipfoot, int width,
-                              int height, int threads, eaw_isa isa, float *var);
+eaw_result eaw_auto_var_moments_isa(const float *lum, const float *valid,
+                                    const float *const normal[3], const float *const position[3],
+                                    const float *ipfoot, int width, int height, int threads,
+                                    eaw_isa isa, float *var);
 
 /* Per-pixel variance from the finest B3 wavelet detail of lum[]: per 16x16 tile, the robust
  * sigma MAD/0.6745 of the detail over valid pixels, corrected for the detail's gain on white

@@ -166,17 +166,58 @@ float eaw_auto_footprint_raw(const float *const position[3], const float *valid,
 #define MOMENTS_ROW_FN eaw_auto_moments_row_scalar
 #include "auto_moments.h"
 
-void eaw_auto_var_moments(const float *lum, const float *valid, const float *const normal[3],
-                          const float *const position[3], const float *ipfoot, int width,
-                          int height, int threads, float *var)
+eaw_result eaw_auto_var_moments(const float *lum, const float *valid, const float *const normal[3],
+                                const float *const position[3], const float *ipfoot, int width,
+                                int height, int threads, float *var)
 {
-    eaw_auto_var_moments_isa(lum, valid, normal, position, ipfoot, width, height, threads,
-                             EAW_ISA_AUTO, var);
+    return eaw_auto_var_moments_isa(lum, valid, normal, position, ipfoot, width, height, threads,
+                                    EAW_ISA_AUTO, var);
 }
 
-void eaw_auto_var_moments_isa(const float *lum, const float *valid, const float *const normal[3],
-                              const float *const position[3], const float *ipfoot, int width,
-                              int height, int threads, eaw_isa isa, float *var)
+/* The 0.9 quantile of a unit normal's square (chi-square, 1 degree of freedom): Phi^-1(0.95)^2.
+ * A tile's 0.9 quantile of r^2 / g over this is the variance of Gaussian noise that would give
+ * it; its upper tail is the part an edge or a highlight fills first. */
+#define CHI2_1_Q90 2.7055435
+
+/* Per tile of EAW_AUTO_VAR_TILE^2 pixels: EAW_AUTO_VAR_CAP times the Gaussian-equivalent
+ * variance of the tile's 0.9 quantile of r2 / g (pixels with g > 0), or +inf where the tile has
+ * fewer than EAW_AUTO_VAR_TILE such pixels. Returns 0, or -1 when out of memory. */
+static int tile_caps(const float *r2, const float *g, int width, int height, int threads,
+                     float *cap)
+{
+    const int T = EAW_AUTO_VAR_TILE, tw = (width + T - 1) / T, th = (height + T - 1) / T;
+    int nomem = 0;
+#pragma omp parallel num_threads(threads) reduction(| : nomem)
+    {
+        float *buf = malloc((size_t)T * T * sizeof *buf);
+        nomem = !buf;
+#pragma omp for schedule(dynamic, 4)
+        for (int t = 0; t < tw * th; t++) {
+            if (!buf) continue;
+            size_t m = 0;
+            const int ty = t / tw, tx = t % tw;
+            for (int y = ty * T; y < ty * T + T && y < height; y++)
+                for (int x = tx * T; x < tx * T + T && x < width; x++) {
+                    size_t p = (size_t)y * width + x;
+                    if (g[p] > 0) buf[m++] = r2[p] / g[p];
+                }
+            float c = INFINITY;
+            if (m >= (size_t)T) {
+                /* Selection reorders buf; the k-th smallest is the same whatever the order. */
+                size_t k = (size_t)(0.9 * (double)(m - 1) + 0.5);
+                c = (float)(EAW_AUTO_VAR_CAP / CHI2_1_Q90 * select_k(buf, m, k));
+            }
+            cap[t] = c;
+        }
+        free(buf);
+    }
+    return nomem ? -1 : 0;
+}
+
+eaw_result eaw_auto_var_moments_isa(const float *lum, const float *valid,
+                                    const float *const normal[3], const float *const position[3],
+                                    const float *ipfoot, int width, int height, int threads,
+                                    eaw_isa isa, float *var)
 {
     /* A copy compiled for the kernel's ISA (same bits, auto_moments.h): at 1080p without a
      * variance AOV (every Blender file) the baseline SSE2 loop was the largest single cost of
@@ -189,9 +230,69 @@ void eaw_auto_var_moments_isa(const float *lum, const float *valid, const float 
     else if (isa == EAW_ISA_AVX2 && eaw_isa_supported(EAW_ISA_AVX2))
         row = eaw_auto_moments_row_avx2;
 #endif
+    const size_t n = (size_t)width * (size_t)height;
+    const int T = EAW_AUTO_VAR_TILE, tw = (width + T - 1) / T, th = (height + T - 1) / T;
+    float *r2 = malloc((2 * n + 1) * sizeof *r2),
+          *cap = malloc(((size_t)tw * th + 1) * sizeof *cap);
+    float *g = r2 ? r2 + n : NULL;
+    if (!r2 || !cap) {
+        free(r2);
+        free(cap);
+        return EAW_ERR_NOMEM;
+    }
 #pragma omp parallel for num_threads(threads) schedule(static)
     for (int y = 0; y < height; y++)
-        row(lum, valid, normal, position, ipfoot, width, height, y, var);
+        row(lum, valid, normal, position, ipfoot, width, height, y, r2, g);
+    if (tile_caps(r2, g, width, height, threads, cap) < 0) {
+        free(r2);
+        free(cap);
+        return EAW_ERR_NOMEM;
+    }
+    /* var = sum k r2 / sum k g over the 5x5 binomial k: E[r2] = g sigma^2 for white noise of
+     * variance sigma^2 whatever the guides did to each residual, so the ratio estimates sigma^2
+     * with each residual counted by its gain; invalid pixels (r2 = g = 0) and taps outside the
+     * image drop out of both sums. Vertical then horizontal, in float in a fixed order (the same
+     * bits for any thread count). */
+    int nomem = 0;
+#pragma omp parallel num_threads(threads) reduction(| : nomem)
+    {
+        float *vr = malloc((2 * (size_t)width + 8) * sizeof *vr), *vg = vr ? vr + width + 4 : NULL;
+        nomem = !vr;
+#pragma omp for schedule(static)
+        for (int y = 0; y < height; y++) {
+            if (!vr) continue;
+            static const float k[5] = {1, 4, 6, 4, 1};
+            /* Two columns of zeros either side stand for the taps outside the image. */
+            for (int i = 0; i < 2; i++)
+                vr[i] = vg[i] = vr[width + 2 + i] = vg[width + 2 + i] = 0;
+            for (int x = 0; x < width; x++)
+                vr[x + 2] = vg[x + 2] = 0;
+            for (int dy = -2; dy <= 2; dy++) {
+                if (y + dy < 0 || y + dy >= height) continue;
+                const float *rr = r2 + (size_t)(y + dy) * width, *gr = g + (size_t)(y + dy) * width;
+                const float kk = k[dy + 2];
+#pragma omp simd
+                for (int x = 0; x < width; x++) {
+                    vr[x + 2] += kk * rr[x];
+                    vg[x + 2] += kk * gr[x];
+                }
+            }
+            const float *vv = valid + (size_t)y * width, *cr = cap + (size_t)(y / T) * tw;
+            float *out = var + (size_t)y * width;
+#pragma omp simd
+            for (int x = 0; x < width; x++) {
+                float a = vr[x] + 4 * vr[x + 1] + 6 * vr[x + 2] + 4 * vr[x + 3] + vr[x + 4];
+                float b = vg[x] + 4 * vg[x + 1] + 6 * vg[x + 2] + 4 * vg[x + 3] + vg[x + 4];
+                float v = b > 1e-6f ? a / b : 0.0f, c = cr[x / T];
+                v = v < c ? v : c;
+                out[x] = vv[x] != 0 ? v : 0.0f;
+            }
+        }
+        free(vr);
+    }
+    free(r2);
+    free(cap);
+    return nomem ? EAW_ERR_NOMEM : EAW_OK;
 }
 
 /* Gain of x - B3(x) on unit white noise: 1 - 2 h(0,0) + sum h^2, h(0,0) = (3/8)^2 and
