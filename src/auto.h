@@ -67,8 +67,9 @@ static inline float eaw_demod_factor(float a)
  * weighted by valid[q] (0/1) and the guide similarity, NULL guides = 1), g(p) the gain of that
  * high-pass on unit white noise; var = sum k r^2 / sum k g over the 5x5 binomial k, capped per
  * EAW_AUTO_VAR_TILE tile at EAW_AUTO_VAR_CAP times the Gaussian-equivalent variance of the
- * tile's 0.9 quantile of r^2 / g. Pixels with valid 0 get 0. EAW_ERR_NOMEM if its scratch
- * (two planes) cannot be allocated. */
+ * 0.9 quantile of r^2 / g over the tile's pixels at even x and y (none where it has fewer than
+ * EAW_AUTO_VAR_TILE / 4 of them with g > 0). Pixels with valid 0 get 0. EAW_ERR_NOMEM if its
+ * scratch (two planes) cannot be allocated. */
 eaw_result eaw_auto_var_moments(const float *lum, const float *valid, const float *const normal[3],
                                 const float *const position[3], const float *ipfoot, int width,
                                 int height, int threads, float *var);

@@ -180,8 +180,9 @@ eaw_result eaw_auto_var_moments(const float *lum, const float *valid, const floa
 #define CHI2_1_Q90 2.7055435
 
 /* Per tile of EAW_AUTO_VAR_TILE^2 pixels: EAW_AUTO_VAR_CAP times the Gaussian-equivalent
- * variance of the tile's 0.9 quantile of r2 / g (pixels with g > 0), or +inf where the tile has
- * fewer than EAW_AUTO_VAR_TILE such pixels. Returns 0, or -1 when out of memory. */
+ * variance of the 0.9 quantile of r2 / g over the tile's pixels at even x and y with g > 0, or
+ * +inf where it has fewer than EAW_AUTO_VAR_TILE / 4 of them. Returns 0, or -1 when out of
+ * memory. */
 static int tile_caps(const float *r2, const float *g, int width, int height, int threads,
                      float *cap)
 {
@@ -189,20 +190,23 @@ static int tile_caps(const float *r2, const float *g, int width, int height, int
     int nomem = 0;
 #pragma omp parallel num_threads(threads) reduction(| : nomem)
     {
-        float *buf = malloc((size_t)T * T * sizeof *buf);
+        float *buf = malloc((size_t)(T / 2) * (T / 2) * sizeof *buf);
         nomem = !buf;
 #pragma omp for schedule(dynamic, 4)
         for (int t = 0; t < tw * th; t++) {
             if (!buf) continue;
             size_t m = 0;
             const int ty = t / tw, tx = t % tw;
-            for (int y = ty * T; y < ty * T + T && y < height; y++)
-                for (int x = tx * T; x < tx * T + T && x < width; x++) {
+            /* Every other pixel of every other row: the selection was a third of the
+             * estimator's time at 1080p with all of them, and 1024 samples place a 0.9
+             * quantile within about 2% (its standard error is sqrt(0.9 0.1 / m) / f(q)). */
+            for (int y = ty * T; y < ty * T + T && y < height; y += 2)
+                for (int x = tx * T; x < tx * T + T && x < width; x += 2) {
                     size_t p = (size_t)y * width + x;
                     if (g[p] > 0) buf[m++] = r2[p] / g[p];
                 }
             float c = INFINITY;
-            if (m >= (size_t)T) {
+            if (m >= (size_t)T / 4) {
                 /* Selection reorders buf; the k-th smallest is the same whatever the order. */
                 size_t k = (size_t)(0.9 * (double)(m - 1) + 0.5);
                 c = (float)(EAW_AUTO_VAR_CAP / CHI2_1_Q90 * select_k(buf, m, k));

@@ -91,8 +91,9 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* The whole rule of auto.h into ref (and, when den is not NULL, the 5x5 sum of k g per pixel,
- * so that the test can leave out pixels at the threshold); capped 0: without the tile cap. */
+/* The whole rule of auto.h (the cap's quantile over the pixels at even x and y) into ref (and, when
+ * den is not NULL, the 5x5 sum of k g per pixel, so that the test can leave out pixels at the
+ * threshold); capped 0: without the tile cap. */
 static void ref_var(const float *lum, const float *valid, const float *const nrm[3],
                     const float *const pos[3], const float *ipfoot, int w, int h, int capped,
                     double *ref, double *den)
@@ -107,15 +108,15 @@ static void ref_var(const float *lum, const float *valid, const float *const nrm
     double *cap = malloc((size_t)tw * th * sizeof *cap), *buf = malloc((size_t)T * T * 8);
     for (int t = 0; t < tw * th; t++) {
         int m = 0;
-        for (int y = t / tw * T; y < (t / tw + 1) * T && y < h; y++)
-            for (int x = t % tw * T; x < (t % tw + 1) * T && x < w; x++)
+        for (int y = t / tw * T; y < (t / tw + 1) * T && y < h; y += 2)
+            for (int x = t % tw * T; x < (t % tw + 1) * T && x < w; x += 2)
                 if (g[(size_t)y * w + x] > 0)
                     buf[m++] = r2[(size_t)y * w + x] / g[(size_t)y * w + x];
         qsort(buf, (size_t)m, sizeof *buf, cmp_double);
         /* Phi^-1(0.95)^2: the 0.9 quantile of chi-square with 1 degree of freedom. */
         const double q90 = 1.6448536269514722 * 1.6448536269514722;
-        cap[t] =
-            capped && m >= T ? EAW_AUTO_VAR_CAP / q90 * buf[(int)(0.9 * (m - 1) + 0.5)] : INFINITY;
+        cap[t] = capped && m >= T / 4 ? EAW_AUTO_VAR_CAP / q90 * buf[(int)(0.9 * (m - 1) + 0.5)]
+                                      : INFINITY;
     }
     static const double k[5] = {1, 4, 6, 4, 1};
     for (int y = 0; y < h; y++)
