@@ -68,8 +68,8 @@ static inline float eaw_demod_factor(float a)
  * high-pass on unit white noise; var = sum k r^2 / sum k g over the 5x5 binomial k, capped per
  * EAW_AUTO_VAR_TILE tile at EAW_AUTO_VAR_CAP times the Gaussian-equivalent variance of the
  * 0.9 quantile of r^2 / g over the tile's pixels at even x and y (none where it has fewer than
- * EAW_AUTO_VAR_TILE / 4 of them with g > 0). Pixels with valid 0 get 0. EAW_ERR_NOMEM if its
- * scratch (two planes) cannot be allocated. */
+ * EAW_AUTO_VAR_TILE / 4 of them with g > 0). Pixels with valid 0 (and non-finite results) get 0.
+ * EAW_ERR_NOMEM if its scratch (two planes) cannot be allocated. */
 eaw_result eaw_auto_var_moments(const float *lum, const float *valid, const float *const normal[3],
                                 const float *const position[3], const float *ipfoot, int width,
                                 int height, int threads, float *var);

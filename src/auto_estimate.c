@@ -1,5 +1,6 @@
 /* auto_estimate.c: the per-pixel noise variance and position footprint that EAW_MODE_AUTO derives
  * from the frame itself. */
+#include <float.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -289,7 +290,9 @@ eaw_result eaw_auto_var_moments_isa(const float *lum, const float *valid,
                 float b = vg[x] + 4 * vg[x + 1] + 6 * vg[x + 2] + 4 * vg[x + 3] + vg[x + 4];
                 float v = b > 1e-6f ? a / b : 0.0f, c = cr[x / T];
                 v = v < c ? v : c;
-                out[x] = vv[x] != 0 ? v : 0.0f;
+                /* NaN or infinity (from a luminance that overflowed) gives 0, as NaN did in the
+                 * plain moments: the level kernel is built with finite math. */
+                out[x] = vv[x] != 0 && v > 0 && v <= FLT_MAX ? v : 0.0f;
             }
         }
         free(vr);

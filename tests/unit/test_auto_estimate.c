@@ -336,6 +336,19 @@ int main(void)
     CHECK(eaw_auto_var_moments(lum, valid, NULL, NULL, NULL, 3, 3, 2, var) == EAW_OK);
     for (int i = 0; i < 9; i++)
         CHECK(var[i] == 0.0f);
+    /* An overflowed luminance (+inf, valid) leaves no NaN or infinity behind: the level kernel
+     * is built with finite math. */
+    {
+        float li[81], vi[81], ri[81];
+        for (int i = 0; i < 81; i++)
+            li[i] = (float)(0.5 + 0.05 * nrand()), vi[i] = 1;
+        li[40] = li[41] = INFINITY;
+        CHECK(eaw_auto_var_moments(li, vi, NULL, NULL, NULL, 9, 9, 1, ri) == EAW_OK);
+        int fin = 1;
+        for (int i = 0; i < 81; i++)
+            fin &= isfinite(ri[i]) && ri[i] >= 0;
+        CHECK(fin);
+    }
     /* Two valid pixels 0 and 2, by hand: at each, S = 1/4 + 1/8, r = (1/8) 2 / S = 2/3 and
      * g = 2 (1/8)^2 / S^2 = 2/9, so var = (4/9) / (2/9) = 2, the unbiased variance of {0, 2}. */
     float l2[2] = {0, 2}, v2[2] = {1, 1}, r2[2];
