@@ -199,8 +199,9 @@ static int tile_caps(const float *r2, const float *g, int width, int height, int
             size_t m = 0;
             const int ty = t / tw, tx = t % tw;
             /* Every other pixel of every other row: the selection was a third of the
-             * estimator's time at 1080p with all of them, and 1024 samples place a 0.9
-             * quantile within about 2% (its standard error is sqrt(0.9 0.1 / m) / f(q)). */
+             * estimator's time at 1080p with all of them. For Gaussian noise 1024 samples give
+             * the 0.9 quantile to 5.5% (one standard error, sqrt(0.9 0.1 / m) / f(q) with f the
+             * chi-square(1) density there; 2.8% with all 4096), well inside the cap's factor. */
             for (int y = ty * T; y < ty * T + T && y < height; y += 2)
                 for (int x = tx * T; x < tx * T + T && x < width; x += 2) {
                     size_t p = (size_t)y * width + x;
