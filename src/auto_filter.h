@@ -39,8 +39,9 @@ eaw_result eaw_auto_filter_avx512(const eaw_frame *frame, float *const out[3],
  * - Colour is demodulated by max(albedo, EAW_AUTO_ALBEDO_EPS) per channel and multiplied back
  *   after the last level.
  * - The luminance variance of the pixel mean comes from frame->variance (scaled by the
- *   demodulation), or, when that is absent or zero everywhere (a 1-spp render), from local
- *   moments of the demodulated luminance or a tile-wise MAD of its finest wavelet detail.
+ *   demodulation), or, when that is absent or zero everywhere (a 1-spp render), from the
+ *   local moments of a guided high-pass of the demodulated luminance, capped per tile
+ *   (eaw_auto_var_moments, auto.h), or a tile-wise MAD of its finest wavelet detail.
  * - Before level 0, fireflies are clamped to EAW_AUTO_CLAMP_K noise deviations above their 5x5
  *   neighbours' mean (clamp_fireflies).
  * - Each level i (step 2^i) weights a tap by h(q) exp(-(l(p)-l(q))^2 / (D(p) D(q))
@@ -595,9 +596,11 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
     if (!keep_ip) den = beta, beta = ipfoot;
     if (vsrc != 1) {
         vsrc = est == 1 ? 2 : 3;
-        if (est == 1)
-            eaw_auto_var_moments_isa(lum, valid, nrm, pos, ipfoot, w, h, threads, isa_used, va);
-        else
+        if (est == 1) {
+            if (eaw_auto_var_moments_isa(lum, valid, nrm, pos, ipfoot, w, h, threads, isa_used,
+                                         va) != EAW_OK)
+                goto nomem;
+        } else
             eaw_auto_var_mad(lum, valid, w, h, threads, va);
     }
     /* Noise-free pixels: zero variance all around (only when the variance is measured). A
