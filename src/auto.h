@@ -75,11 +75,13 @@ eaw_result eaw_auto_var_moments(const float *lum, const float *valid, const floa
                                 const float *const position[3], const float *ipfoot, int width,
                                 int height, int threads, float *var);
 /* The same with the row loop compiled for isa (EAW_ISA_AUTO: the CPU's best; REFERENCE and
- * SCALAR: baseline SSE2); every ISA gives the same bits. */
+ * SCALAR: baseline SSE2); every ISA gives the same bits. scratch: 2 width*height floats the
+ * call may overwrite (auto mode's free planes, so that a workspace serves them too), or NULL
+ * to allocate them. */
 eaw_result eaw_auto_var_moments_isa(const float *lum, const float *valid,
                                     const float *const normal[3], const float *const position[3],
                                     const float *ipfoot, int width, int height, int threads,
-                                    eaw_isa isa, float *var);
+                                    eaw_isa isa, float *var, float *scratch);
 
 /* Per-pixel variance from the finest B3 wavelet detail of lum[]: per 16x16 tile, the robust
  * sigma MAD/0.6745 of the detail over valid pixels, corrected for the detail's gain on white

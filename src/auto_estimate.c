@@ -172,7 +172,7 @@ eaw_result eaw_auto_var_moments(const float *lum, const float *valid, const floa
                                 int height, int threads, float *var)
 {
     return eaw_auto_var_moments_isa(lum, valid, normal, position, ipfoot, width, height, threads,
-                                    EAW_ISA_AUTO, var);
+                                    EAW_ISA_AUTO, var, NULL);
 }
 
 /* The 0.9 quantile of a unit normal's square (chi-square, 1 degree of freedom): Phi^-1(0.95)^2.
@@ -223,7 +223,7 @@ static int tile_caps(const float *r2, const float *g, int width, int height, int
 eaw_result eaw_auto_var_moments_isa(const float *lum, const float *valid,
                                     const float *const normal[3], const float *const position[3],
                                     const float *ipfoot, int width, int height, int threads,
-                                    eaw_isa isa, float *var)
+                                    eaw_isa isa, float *var, float *scratch)
 {
     /* A copy compiled for the kernel's ISA (same bits, auto_moments.h): at 1080p without a
      * variance AOV (every Blender file) the baseline SSE2 loop was the largest single cost of
@@ -238,11 +238,11 @@ eaw_result eaw_auto_var_moments_isa(const float *lum, const float *valid,
 #endif
     const size_t n = (size_t)width * (size_t)height;
     const int T = EAW_AUTO_VAR_TILE, tw = (width + T - 1) / T, th = (height + T - 1) / T;
-    float *r2 = malloc((2 * n + 1) * sizeof *r2),
-          *cap = malloc(((size_t)tw * th + 1) * sizeof *cap);
+    float *own = scratch ? NULL : malloc((2 * n + 1) * sizeof *own);
+    float *r2 = scratch ? scratch : own, *cap = malloc(((size_t)tw * th + 1) * sizeof *cap);
     float *g = r2 ? r2 + n : NULL;
     if (!r2 || !cap) {
-        free(r2);
+        free(own);
         free(cap);
         return EAW_ERR_NOMEM;
     }
@@ -250,7 +250,7 @@ eaw_result eaw_auto_var_moments_isa(const float *lum, const float *valid,
     for (int y = 0; y < height; y++)
         row(lum, valid, normal, position, ipfoot, width, height, y, r2, g);
     if (tile_caps(r2, g, width, height, threads, cap) < 0) {
-        free(r2);
+        free(own);
         free(cap);
         return EAW_ERR_NOMEM;
     }
@@ -298,7 +298,7 @@ eaw_result eaw_auto_var_moments_isa(const float *lum, const float *valid,
         }
         free(vr);
     }
-    free(r2);
+    free(own);
     free(cap);
     return nomem ? EAW_ERR_NOMEM : EAW_OK;
 }

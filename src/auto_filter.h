@@ -597,8 +597,10 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
     if (vsrc != 1) {
         vsrc = est == 1 ? 2 : 3;
         if (est == 1) {
-            if (eaw_auto_var_moments_isa(lum, valid, nrm, pos, ipfoot, w, h, threads, isa_used,
-                                         va) != EAW_OK)
+            /* Planes 7 and 8 (β's own and den, or den and an unused one) are written only
+             * later: the estimator's scratch. */
+            if (eaw_auto_var_moments_isa(lum, valid, nrm, pos, ipfoot, w, h, threads, isa_used, va,
+                                         mem + 7 * n) != EAW_OK)
                 goto nomem;
         } else
             eaw_auto_var_mad(lum, valid, w, h, threads, va);

@@ -201,14 +201,21 @@ static void run_case(int w, int h, double mean, double pinv, int guides)
         CHECK(eaw_auto_var_moments(lum, valid, np, pp, pp ? ip : NULL, w, h, t, v2) == EAW_OK);
         CHECK(memcmp(var, v2, n * sizeof *var) == 0);
     }
-    /* Every ISA's copy of the row loop this CPU runs: the same bits (auto_moments.h). */
+    /* Every ISA's copy of the row loop this CPU runs: the same bits (auto_moments.h); with the
+     * caller's scratch too, whatever it held (NaN bytes). */
     static const eaw_isa isas[] = {EAW_ISA_SCALAR, EAW_ISA_AVX2, EAW_ISA_AVX512};
+    float *scratch = malloc(2 * n * sizeof *scratch);
     for (int k = 0; k < 3; k++) {
         if (!eaw_isa_supported(isas[k])) continue;
-        CHECK(eaw_auto_var_moments_isa(lum, valid, np, pp, pp ? ip : NULL, w, h, 2, isas[k], v2) ==
-              EAW_OK);
+        CHECK(eaw_auto_var_moments_isa(lum, valid, np, pp, pp ? ip : NULL, w, h, 2, isas[k], v2,
+                                       NULL) == EAW_OK);
+        CHECK(memcmp(var, v2, n * sizeof *var) == 0);
+        memset(scratch, 0xff, 2 * n * sizeof *scratch);
+        CHECK(eaw_auto_var_moments_isa(lum, valid, np, pp, pp ? ip : NULL, w, h, 2, isas[k], v2,
+                                       scratch) == EAW_OK);
         CHECK(memcmp(var, v2, n * sizeof *var) == 0);
     }
+    free(scratch);
     printf("%4dx%-4d mean %-6g invalid %.2f guides %d: max rel %.3g (%d at the threshold)\n", w, h,
            mean, pinv, guides, worst, skipped);
     free(lum);

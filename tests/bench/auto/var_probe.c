@@ -298,7 +298,7 @@ static int time_estimator(const char *path, int reps)
     for (int r = 0; r < reps; r++)
         for (int k = 0; k < 3; k++) {
             double t0 = now_s();
-            eaw_auto_var_moments_isa(lum, valid, nrm, pos, ip, w, h, 1, isas[k], var);
+            eaw_auto_var_moments_isa(lum, valid, nrm, pos, ip, w, h, 1, isas[k], var, NULL);
             t[k][r] = now_s() - t0;
         }
     for (int k = 0; k < 3; k++) {
