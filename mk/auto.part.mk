@@ -29,7 +29,9 @@ $(BUILD)/obj/auto_kernel.o $(BUILD)/obj/auto_kernel_avx2.o $(BUILD)/obj/auto_ker
 # before (neither flag changes a result; nothing reads the exception flags).
 $(BUILD)/obj/auto.o $(BUILD)/obj/auto_filter_avx2.o $(BUILD)/obj/auto_filter_avx512.o \
     $(BUILD)/obj/auto_estimate.o $(BUILD)/obj/auto_albedo.o \
-    $(BUILD)/obj/auto_moments_avx2.o $(BUILD)/obj/auto_moments_avx512.o: CFLAGS_BASE += -fno-math-errno -fno-trapping-math
+    $(BUILD)/obj/auto_moments_avx2.o $(BUILD)/obj/auto_moments_avx512.o \
+    $(BUILD)/obj/auto_footprint_avx2.o $(BUILD)/obj/auto_footprint_avx512.o: \
+    CFLAGS_BASE += -fno-math-errno -fno-trapping-math
 # The set-up loops mix byte masks with float planes: without AVX-512BW they do not vectorise at
 # 512 bits (1080p, one thread: set-up 0.86x of literal's filter time with it left out, 0.74x
 # with it). auto.c runs this copy only on a CPU that has AVX-512BW.

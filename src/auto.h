@@ -100,6 +100,12 @@ float eaw_auto_footprint(const float *const position[3], const float *valid, int
  * median, then eaw_auto_ipfoot per pixel (so a later sweep can do the second step). */
 float eaw_auto_footprint_raw(const float *const position[3], const float *valid, int width,
                              int height, int threads, float *foot);
+/* Both with the row loop compiled for isa (EAW_ISA_AUTO: the CPU's best; REFERENCE and SCALAR:
+ * baseline SSE2); every ISA gives the same bits. */
+float eaw_auto_footprint_isa(const float *const position[3], const float *valid, int width,
+                             int height, int threads, eaw_isa isa, float *ipfoot);
+float eaw_auto_footprint_raw_isa(const float *const position[3], const float *valid, int width,
+                                 int height, int threads, eaw_isa isa, float *foot);
 
 /* 1 / f^2 of a raw footprint f against the median med: a pixel whose neighbours sit on the
  * same spot (or that has none) takes the median, since a zero footprint would make every other

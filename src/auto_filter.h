@@ -590,8 +590,8 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
     const int ip_now = vsrc != 1 && est == 1, keep_ip = !kernel || nrep0 > 0;
     float ffoot = 0;
     if (pos)
-        ffoot = ip_now ? eaw_auto_footprint(pos, valid, w, h, threads, ipfoot)
-                       : eaw_auto_footprint_raw(pos, valid, w, h, threads, ipfoot);
+        ffoot = ip_now ? eaw_auto_footprint_isa(pos, valid, w, h, threads, isa_used, ipfoot)
+                       : eaw_auto_footprint_raw_isa(pos, valid, w, h, threads, isa_used, ipfoot);
     /* Without its own β plane, den takes that plane (pages never touched cost nothing). */
     if (!keep_ip) den = beta, beta = ipfoot;
     if (vsrc != 1) {

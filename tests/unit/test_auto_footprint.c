@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "atrous_internal.h"
 #include "auto.h"
 #include "check.h"
 #include "testrand.h"
@@ -100,6 +101,20 @@ static void one_case(int w, int h, double pinvalid, double pdup)
         if (bad) fprintf(stderr, "%dx%d threads %d: %d pixels differ\n", w, h, t, bad);
         CHECK(bad == 0);
     }
+    /* Every ISA's copy of the row loop this CPU runs (auto_footprint.h): the same bits. */
+    static const eaw_isa isas[] = {EAW_ISA_SCALAR, EAW_ISA_AVX2, EAW_ISA_AVX512};
+    float *ip2 = malloc(n * sizeof *ip2), *raw = malloc(n * sizeof *raw);
+    eaw_auto_footprint(pos, valid, w, h, 2, ip);
+    const float rawmed = eaw_auto_footprint_raw(pos, valid, w, h, 1, raw);
+    for (int k = 0; k < 3; k++) {
+        if (!eaw_isa_supported(isas[k])) continue;
+        CHECK(eaw_auto_footprint_isa(pos, valid, w, h, 2, isas[k], ip2) == med1);
+        CHECK(memcmp(ip, ip2, n * sizeof *ip) == 0);
+        CHECK(eaw_auto_footprint_raw_isa(pos, valid, w, h, 2, isas[k], ip2) == rawmed);
+        CHECK(memcmp(raw, ip2, n * sizeof *raw) == 0);
+    }
+    free(ip2);
+    free(raw);
     for (int c = 0; c < 3; c++)
         free(pl[c]);
     free(valid);
@@ -115,7 +130,7 @@ int main(void)
         one_case(sizes[k][0], sizes[k][1], 0.0, 0.0);
         one_case(sizes[k][0], sizes[k][1], 0.3, 0.05);
     }
-    printf("footprint: %zu sizes against the plain rule, threads 1-3\n",
+    printf("footprint: %zu sizes against the plain rule, threads 1-3, every ISA's bits\n",
            sizeof sizes / sizeof sizes[0]);
     CHECK_DONE();
 }
