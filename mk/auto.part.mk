@@ -6,7 +6,7 @@
 BENCH_AUTO = $(BUILD)/bench_auto
 BENCH_AUTO_ARGS ?=
 
-$(BENCH_AUTO): tests/bench/auto/bench_auto.c $(LIBA)
+$(BENCH_AUTO): tests/bench/auto/bench_auto.c tests/bench/auto/bench_img.h $(LIBA)
 	$(CC) $(CFLAGS_BASE) $(CFLAGS) -o $@ $< $(LIBA) $(LDLIBS_BASE) $(LDLIBS_CXX)
 
 .PHONY: bench-auto

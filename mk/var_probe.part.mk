@@ -3,5 +3,5 @@
 # place); built on demand: `make build/var_probe`, then `build/var_probe --dir testdata ...`.
 VAR_PROBE = $(BUILD)/var_probe
 
-$(VAR_PROBE): tests/bench/auto/var_probe.c $(LIBA)
+$(VAR_PROBE): tests/bench/auto/var_probe.c tests/bench/auto/bench_img.h $(LIBA)
 	$(CC) $(CFLAGS_BASE) $(CFLAGS) -o $@ $< $(LIBA) $(LDLIBS_BASE) $(LDLIBS_CXX)

@@ -12,91 +12,13 @@
 #include "exrio.h"
 #include "metrics.h"
 
-#define L "ViewLayer."
-
-typedef struct img {
-    int w, h;
-    eaw_exr *f;
-    const float *col[3], *nrm[3], *pos[3], *alb[3], *var, *depth, *emit[3], *env[3];
-    float *bg, *emi[3];
-} img;
-
-/* The file's channels are all decoded once by load(): one decode per channel would inflate every
- * zip chunk again each time (most of the bench's run time). */
-static const float *chan(eaw_exr *f, const char *name)
-{
-    int i = eaw_exr_find(&f->parts[0], name);
-    return i < 0 ? NULL : f->parts[0].channels[i].data;
-}
-
-static void chan3(eaw_exr *f, const char *pass, const char *sfx, const float *out[3])
-{
-    for (int c = 0; c < 3; c++) {
-        char n[128];
-        snprintf(n, sizeof n, L "%s.%c", pass, sfx[c]);
-        out[c] = chan(f, n);
-    }
-}
-
-static int load(const char *path, img *m, int aovs)
-{
-    char err[256];
-    memset(m, 0, sizeof *m);
-    if (eaw_exr_open(path, 0, &m->f, err, sizeof err) != EAW_OK) {
-        fprintf(stderr, "bench_auto: %s: %s\n", path, err);
-        return 0;
-    }
-    if (eaw_exr_load(m->f, 0, NULL, 0, err, sizeof err) != EAW_OK) {
-        fprintf(stderr, "bench_auto: %s: %s\n", path, err);
-        return 0;
-    }
-    m->w = m->f->parts[0].width;
-    m->h = m->f->parts[0].height;
-    chan3(m->f, "Combined", "RGB", m->col);
-    if (!m->col[0]) return 0;
-    if (!aovs) return 1;
-    chan3(m->f, "Normal", "XYZ", m->nrm);
-    chan3(m->f, "Position", "XYZ", m->pos);
-    chan3(m->f, "Denoising Albedo", "RGB", m->alb);
-    m->var = chan(m->f, L "Variance.V");
-    chan3(m->f, "Emit", "RGB", m->emit);
-    chan3(m->f, "Env", "RGB", m->env);
-    m->depth = chan(m->f, L "Depth.Z");
-    size_t n = (size_t)m->w * m->h;
-    if (m->depth) {
-        m->bg = malloc(n * sizeof(float));
-        for (size_t i = 0; i < n; i++)
-            m->bg[i] = m->depth[i] >= 1e9f;
-    }
-    for (int c = 0; c < 3 && m->emit[0] && m->env[0]; c++) {
-        m->emi[c] = malloc(n * sizeof(float));
-        for (size_t i = 0; i < n; i++)
-            m->emi[c][i] = m->emit[c][i] + m->env[c][i];
-    }
-    return 1;
-}
+#include "bench_img.h"
 
 static double now_s(void)
 {
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static void frame_of(const img *m, eaw_frame *fr, int with_albedo)
-{
-    memset(fr, 0, sizeof *fr);
-    fr->width = m->w;
-    fr->height = m->h;
-    for (int c = 0; c < 3; c++) {
-        fr->color[c] = m->col[c];
-        fr->normal[c] = m->nrm[c];
-        fr->position[c] = m->pos[c];
-        if (with_albedo) fr->albedo[c] = m->alb[c];
-        fr->emission[c] = m->emi[c];
-    }
-    fr->variance = m->var;
-    fr->background = m->bg;
 }
 
 static void metrics(const img *ref, const float *const t[3], double *rel, double *ssim)
@@ -204,7 +126,7 @@ static int time_1080(const char *dir, const char *const *variants, int nvar, int
     char path[512];
     snprintf(path, sizeof path, "%s/atrium_1080p_4spp.exr", dir);
     img m;
-    if (!load(path, &m, 1)) return 1;
+    if (!load("bench_auto", path, &m, 1)) return 1;
     size_t n = (size_t)m.w * m.h;
     float *o[3] = {malloc(n * 4), malloc(n * 4), malloc(n * 4)};
     enum { MAXV = 17, MAXR = 64 };
@@ -283,14 +205,14 @@ static int skips_table(const char *dir, const char *scenes, const char *spps, in
         char path[512], sp[64];
         snprintf(path, sizeof path, "%s/%s_ref.exr", dir, s);
         img ref;
-        if (!load(path, &ref, 0)) return 1;
+        if (!load("bench_auto", path, &ref, 0)) return 1;
         snprintf(sp, sizeof sp, "%s", spps);
         char *psv = NULL;
         for (char *q = strtok_r(sp, ",", &psv); q; q = strtok_r(NULL, ",", &psv)) {
             int spp = atoi(q);
             snprintf(path, sizeof path, "%s/%s_%dspp.exr", dir, s, spp);
             img m;
-            if (!load(path, &m, 1)) return 1;
+            if (!load("bench_auto", path, &m, 1)) return 1;
             size_t n = (size_t)m.w * m.h;
             float *o[3] = {malloc(n * 4), malloc(n * 4), malloc(n * 4)};
             eaw_frame fr;
@@ -386,7 +308,7 @@ int main(int argc, char **argv)
         char path[512];
         snprintf(path, sizeof path, "%s/%s_ref.exr", dir, scene);
         img ref;
-        if (!load(path, &ref, 0)) return 1;
+        if (!load("bench_auto", path, &ref, 0)) return 1;
         snprintf(sp, sizeof sp, "%s", spps);
         int k = 0;
         for (char *q = sp; *q;) {
@@ -396,7 +318,7 @@ int main(int argc, char **argv)
             if (*q) q++;
             snprintf(path, sizeof path, "%s/%s_%dspp.exr", dir, scene, spp);
             img m;
-            if (!load(path, &m, 1)) return 1;
+            if (!load("bench_auto", path, &m, 1)) return 1;
             size_t n = (size_t)m.w * m.h;
             float *o[3] = {malloc(n * 4), malloc(n * 4), malloc(n * 4)};
             double rin, sin;

@@ -23,78 +23,7 @@
 #include "exrio.h"
 #include "metrics.h"
 
-#define L "ViewLayer."
-
-typedef struct img {
-    int w, h;
-    eaw_exr *f;
-    const float *col[3], *nrm[3], *pos[3], *alb[3], *var, *depth, *emit[3], *env[3];
-    float *bg, *emi[3];
-} img;
-
-static const float *chan(eaw_exr *f, const char *name)
-{
-    int i = eaw_exr_find(&f->parts[0], name);
-    return i < 0 ? NULL : f->parts[0].channels[i].data;
-}
-
-static void chan3(eaw_exr *f, const char *pass, const char *sfx, const float *out[3])
-{
-    for (int c = 0; c < 3; c++) {
-        char n[128];
-        snprintf(n, sizeof n, L "%s.%c", pass, sfx[c]);
-        out[c] = chan(f, n);
-    }
-}
-
-static int load(const char *path, img *m)
-{
-    char err[256];
-    memset(m, 0, sizeof *m);
-    if (eaw_exr_open(path, 0, &m->f, err, sizeof err) != EAW_OK ||
-        eaw_exr_load(m->f, 0, NULL, 0, err, sizeof err) != EAW_OK) {
-        fprintf(stderr, "var_probe: %s: %s\n", path, err);
-        return 0;
-    }
-    m->w = m->f->parts[0].width;
-    m->h = m->f->parts[0].height;
-    chan3(m->f, "Combined", "RGB", m->col);
-    chan3(m->f, "Normal", "XYZ", m->nrm);
-    chan3(m->f, "Position", "XYZ", m->pos);
-    chan3(m->f, "Denoising Albedo", "RGB", m->alb);
-    m->var = chan(m->f, L "Variance.V");
-    chan3(m->f, "Emit", "RGB", m->emit);
-    chan3(m->f, "Env", "RGB", m->env);
-    m->depth = chan(m->f, L "Depth.Z");
-    size_t n = (size_t)m->w * m->h;
-    if (m->depth) {
-        m->bg = malloc(n * sizeof(float));
-        for (size_t i = 0; i < n; i++)
-            m->bg[i] = m->depth[i] >= 1e9f;
-    }
-    for (int c = 0; c < 3 && m->emit[0] && m->env[0]; c++) {
-        m->emi[c] = malloc(n * sizeof(float));
-        for (size_t i = 0; i < n; i++)
-            m->emi[c][i] = m->emit[c][i] + m->env[c][i];
-    }
-    return m->col[0] != NULL;
-}
-
-static void frame_of(const img *m, eaw_frame *fr)
-{
-    memset(fr, 0, sizeof *fr);
-    fr->width = m->w;
-    fr->height = m->h;
-    for (int c = 0; c < 3; c++) {
-        fr->color[c] = m->col[c];
-        fr->normal[c] = m->nrm[c];
-        fr->position[c] = m->pos[c];
-        fr->albedo[c] = m->alb[c];
-        fr->emission[c] = m->emi[c];
-    }
-    fr->variance = m->var;
-    fr->background = m->bg;
-}
+#include "bench_img.h"
 
 /* Estimator under test: "lib" (the library's eaw_auto_var_moments) or a double-precision
  * candidate: hp (0 none = plain moments, 1 guided 3x3 binomial residual, 2 guided 5x5 B3),
@@ -276,7 +205,7 @@ static double now_s(void)
 static int time_estimator(const char *path, int reps)
 {
     img m;
-    if (!load(path, &m)) return 1;
+    if (!load("var_probe", path, &m, 1)) return 1;
     int w = m.w, h = m.h;
     size_t n = (size_t)w * h;
     float *lum = malloc(n * 4), *valid = malloc(n * 4), *ip = malloc(n * 4), *var = malloc(n * 4);
@@ -359,7 +288,7 @@ int main(int argc, char **argv)
         char path[512];
         snprintf(path, sizeof path, "%s/%s_ref.exr", dir, s);
         img ref;
-        if (!load(path, &ref)) return 1;
+        if (!load("var_probe", path, &ref, 1)) return 1;
         char sp[64];
         snprintf(sp, sizeof sp, "%s", spps);
         char *sv2 = NULL;
@@ -367,11 +296,11 @@ int main(int argc, char **argv)
             int spp = atoi(q);
             snprintf(path, sizeof path, "%s/%s_%dspp%s.exr", dir, s, spp, sfx);
             img m;
-            if (!load(path, &m)) return 1;
+            if (!load("var_probe", path, &m, 1)) return 1;
             int w = m.w, h = m.h;
             size_t n = (size_t)w * h;
             eaw_frame fr;
-            frame_of(&m, &fr);
+            frame_of(&m, &fr, 1);
             float *o[3] = {malloc(n * 4), malloc(n * 4), malloc(n * 4)};
             eaw_params p;
             eaw_params_default(&p);
