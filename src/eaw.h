@@ -105,13 +105,13 @@ typedef struct eaw_params {
 
 void eaw_params_default(eaw_params *p);
 
-/* Scratch memory kept between calls. eaw_filter allocates its scratch planes (about 9 planes of
- * width*height floats in auto mode, 3 in literal mode) and frees them before returning; fresh
- * pages from the system are zeroed on first touch, which in a loop over frames or light passes
- * is a tenth of auto mode's filter time at 1080p. eaw_filter_ws with a workspace takes its
- * scratch from the workspace instead and leaves it there, grown to the largest call so far, for
- * the next call; results are bit-identical with or without one. A workspace serves one call at a
- * time: a call that finds it in use by another returns EAW_ERR_ARG (use one per thread). */
+/* Scratch memory kept between calls. eaw_filter allocates its scratch planes (in auto mode about
+ * 9 planes of width*height floats) and frees them before returning; fresh pages from the system
+ * are zeroed on first touch, which in a loop over frames or light passes is a tenth of auto
+ * mode's filter time at 1080p. eaw_filter_ws with a workspace takes its scratch from the
+ * workspace instead and leaves it there, grown to the largest call so far, for the next call;
+ * results are bit-identical with or without one. A workspace serves one call at a time: a call
+ * that finds it in use by another returns EAW_ERR_ARG (use one per thread). */
 typedef struct eaw_workspace eaw_workspace;
 eaw_result eaw_workspace_new(eaw_workspace **ws);    /* EAW_ERR_ARG for NULL, EAW_ERR_NOMEM */
 void eaw_workspace_free(eaw_workspace *ws);          /* NULL is ignored */
