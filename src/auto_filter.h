@@ -264,16 +264,7 @@ static void repair(const eaw_auto_level *L, const size_t *idx, size_t nrep, unsi
                 if (qx < 0 || qx >= w) continue;
                 size_t q = (size_t)(qy * w + qx);
                 if (!(L->ok[q] > 0)) continue;
-                double e = 0;
-                for (int c = 0; c < 3; c++) {
-                    if (L->n[0])
-                        e += pow((double)L->n[c][p] - L->n[c][q], 2) / ((double)L->sn * L->sn);
-                    if (L->p[0])
-                        e += pow((double)L->p[c][p] - L->p[c][q], 2) *
-                             sqrt((double)L->ipfoot[p] * L->ipfoot[q]) /
-                             ((double)L->kp * L->kp * (double)s);
-                }
-                double wt = k[i] * k[j] * exp(-e);
+                double wt = k[i] * k[j] * exp(-eaw_auto_guide_exponent(L, p, q));
                 sw += wt;
                 for (int c = 0; c < 3; c++)
                     sc[c] += wt * L->c[c][q];

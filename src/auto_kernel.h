@@ -73,6 +73,11 @@ long long eaw_auto_row_avx512(const eaw_auto_level *L, int y, eaw_ring *ring, ea
  * g3x3 is recomputed here from var and ok, α and β from ipfoot and the sigmas. */
 void eaw_auto_level_reference(const eaw_auto_level *L, int threads);
 
+/* The guide terms of the pair (p, q) at L's step in double, |N(p)-N(q)|^2/σ_n^2 +
+ * |P(p)-P(q)|^2 / (k_p^2 s f(p) f(q)) (0 for a term that is off): the reference loop's and the
+ * repair's (auto_filter.h) weight exp(-...) of it. */
+double eaw_auto_guide_exponent(const eaw_auto_level *L, size_t p, size_t q);
+
 /* α of a row, computed by the row kernels (kept as -α, see ak_alpha_row): α = 0 where ok is 0, else
  * from g3x3(var) / den with den = g3x3(ok) (g3x3: the binomial 3x3 blur (1/4, 1/2, 1/4)^2, taps
  * outside the image dropped, so var / den is the blur over ok pixels renormalised: var is 0 where

@@ -27,11 +27,29 @@ static double blurred_var(const eaw_auto_level *L, int x, int y)
     return sw > 0 ? s / sw : 0;
 }
 
+double eaw_auto_guide_exponent(const eaw_auto_level *L, size_t p, size_t q)
+{
+    double e = 0;
+    if (L->n[0]) {
+        double d2 = 0;
+        for (int c = 0; c < 3; c++)
+            d2 += pow((double)L->n[c][p] - L->n[c][q], 2);
+        e += d2 / ((double)L->sn * L->sn);
+    }
+    if (L->p[0]) {
+        double d2 = 0;
+        for (int c = 0; c < 3; c++)
+            d2 += pow((double)L->p[c][p] - L->p[c][q], 2);
+        e +=
+            d2 * sqrt((double)L->ipfoot[p] * L->ipfoot[q]) / ((double)L->kp * L->kp * (double)L->s);
+    }
+    return e;
+}
+
 void eaw_auto_level_reference(const eaw_auto_level *L, int threads)
 {
     const int w = L->w, h = L->h;
     const long long s = L->s;
-    const int hn = L->n[0] != NULL, hp = L->p[0] != NULL;
 #pragma omp parallel for num_threads(threads) schedule(static)
     for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++) {
@@ -56,20 +74,7 @@ void eaw_auto_level_reference(const eaw_auto_level *L, int threads)
                     if (q != p) {
                         double dq = L->sl * sqrt(blurred_var(L, (int)qx, (int)qy)) + L->eps;
                         double dl = lp - lum(L, q), e = dl * dl / (dp * dq);
-                        if (hn) {
-                            double d2 = 0;
-                            for (int c = 0; c < 3; c++)
-                                d2 += pow((double)L->n[c][p] - L->n[c][q], 2);
-                            e += d2 / ((double)L->sn * L->sn);
-                        }
-                        if (hp) {
-                            double d2 = 0;
-                            for (int c = 0; c < 3; c++)
-                                d2 += pow((double)L->p[c][p] - L->p[c][q], 2);
-                            e += d2 * sqrt((double)L->ipfoot[p] * L->ipfoot[q]) /
-                                 ((double)L->kp * L->kp * (double)s);
-                        }
-                        wt *= exp(-e);
+                        wt *= exp(-(e + eaw_auto_guide_exponent(L, p, q)));
                     }
                     sw += wt;
                     for (int c = 0; c < 3; c++)
