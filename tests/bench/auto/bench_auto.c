@@ -51,11 +51,13 @@ static int run(const eaw_frame *fr, const eaw_params *p, float *out[3], eaw_repo
 }
 
 /* Auto-mode variants from "key=value,key=value" (levels, sl, sn, kp, est, lauto, noalb, novar,
- * noskip, falb, ws): noalb 1 leaves the albedo out of the frame, novar 1 the variance AOV (so that
- * auto mode estimates the variance, as for a Blender file), ws 1 (--time-1080 only) runs auto
- * mode with one eaw_workspace kept across the rounds, as a sequence of frames does, all as bits
- * of *noalb; falb 1 is force_albedo (no detail test). */
-static void apply_variant(const char *v, eaw_params *p, int *noalb)
+ * noskip, falb, ws) into p and the VF_* bits of *frm: noalb 1 leaves the albedo out of the
+ * frame, novar 1 the variance AOV (so that auto mode estimates the variance, as for a Blender
+ * file), ws 1 (--time-1080 only) runs auto mode with one eaw_workspace kept across the rounds, as
+ * a sequence of frames does; falb 1 is force_albedo (no detail test). */
+enum { VF_NOALB = 1, VF_NOVAR = 2, VF_WS = 4 };
+
+static void apply_variant(const char *v, eaw_params *p, int *frm)
 {
     char buf[256];
     snprintf(buf, sizeof buf, "%s", v);
@@ -71,11 +73,11 @@ static void apply_variant(const char *v, eaw_params *p, int *noalb)
         if (!strcmp(tok, "kp")) p->position_scale = (float)x;
         if (!strcmp(tok, "est")) p->variance_estimator = (int)x;
         if (!strcmp(tok, "lauto")) p->levels_auto = (int)x;
-        if (!strcmp(tok, "noalb")) *noalb = (*noalb & ~1) | ((int)x != 0);
-        if (!strcmp(tok, "novar")) *noalb = (*noalb & ~2) | ((int)x != 0) << 1;
+        if (!strcmp(tok, "noalb")) *frm = x != 0 ? *frm | VF_NOALB : *frm & ~VF_NOALB;
+        if (!strcmp(tok, "novar")) *frm = x != 0 ? *frm | VF_NOVAR : *frm & ~VF_NOVAR;
         if (!strcmp(tok, "noskip")) p->no_skip = (int)x;
         if (!strcmp(tok, "falb")) p->force_albedo = (int)x;
-        if (!strcmp(tok, "ws")) *noalb = (*noalb & ~4) | ((int)x != 0) << 2;
+        if (!strcmp(tok, "ws")) *frm = x != 0 ? *frm | VF_WS : *frm & ~VF_WS;
     }
 }
 
@@ -147,18 +149,18 @@ static int time_1080(const char *dir, const char *const *variants, int nvar, int
             eaw_params_default(&p);
             p.threads = threads;
             eaw_frame fr;
-            int noalb = 0;
+            int frm = 0;
             if (v == 0) {
                 p.sigma_color = 0.5f;
                 p.sigma_position = 0.25f;
                 p.sigma_normal = 0.3f;
             } else {
                 p.mode = EAW_MODE_AUTO;
-                apply_variant(variants[v - 1], &p, &noalb);
+                apply_variant(variants[v - 1], &p, &frm);
             }
-            frame_of(&m, &fr, !(noalb & 1));
-            if (noalb & 2) fr.variance = NULL;
-            if ((noalb & 4) && !ws[v] && eaw_workspace_new(&ws[v]) != EAW_OK) return 1;
+            frame_of(&m, &fr, !(frm & VF_NOALB));
+            if (frm & VF_NOVAR) fr.variance = NULL;
+            if ((frm & VF_WS) && !ws[v] && eaw_workspace_new(&ws[v]) != EAW_OK) return 1;
             /* Cold: scratch memory comes fresh from the system, zeroed on first touch, for
              * literal mode too (its planes otherwise come back from the heap). */
             if (cold) malloc_trim(0);
@@ -349,10 +351,10 @@ int main(int argc, char **argv)
             for (int v = 0; v < nvar; v++) {
                 eaw_params_default(&p);
                 p.mode = EAW_MODE_AUTO;
-                int noalb = 0;
-                apply_variant(variants[v], &p, &noalb);
-                frame_of(&m, &fr, !(noalb & 1));
-                if (noalb & 2) fr.variance = NULL;
+                int frm = 0;
+                apply_variant(variants[v], &p, &frm);
+                frame_of(&m, &fr, !(frm & VF_NOALB));
+                if (frm & VF_NOVAR) fr.variance = NULL;
                 if (!run(&fr, &p, o, &rep, 1, &t)) return 1;
                 double r, ss;
                 metrics(&ref, (const float *const *)o, &r, &ss);
