@@ -291,7 +291,8 @@ static void repair(const eaw_auto_level *L, const size_t *idx, size_t nrep, unsi
  * thread count gives the same bits. va is 0 where ok is 0. The first sweep, which reads ok's
  * rows anyway, also writes den (auto_kernel.h). */
 static int clamp_fireflies(float *const c[3], float *va, float *lum, const float *ok, int w, int h,
-                           int threads, float k, float *fac, float *den, long long *nclamped)
+                           int threads, float k, float *fac, unsigned char *den,
+                           long long *nclamped)
 {
     static const float k5[5] = {1.0f / 16, 4.0f / 16, 6.0f / 16, 4.0f / 16, 1.0f / 16};
     const float own = (6.0f / 16) * (6.0f / 16);
@@ -300,7 +301,7 @@ static int clamp_fireflies(float *const c[3], float *va, float *lum, const float
     int nomem = 0;
 #pragma omp parallel num_threads(threads) reduction(+ : nc) reduction(| : nomem)
     {
-        float *buf = calloc(4 * (size_t)(w + 4), sizeof *buf);
+        float *buf = calloc(5 * (size_t)(w + 4), sizeof *buf);
         nomem = buf == NULL;
         float *vl = buf, *vv = buf ? buf + (w + 4) : NULL, *vo = buf ? buf + 2 * (w + 4) : NULL;
 #pragma omp for schedule(static)
@@ -380,15 +381,15 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
     eaw_auto_row_fn kernel = pick_kernel(params->isa, &isa_used);
     double t0 = now_s();
 
-    /* 9 planes (10 with levels_auto), one of them touched only when β needs its own: first
+    /* 8 planes (9 with levels_auto), one of them touched only when β needs its own: first
      * touching fresh memory costs (page faults, page clearing), so the demodulation factors are
      * recomputed rather than kept, α is computed per row inside the level kernel, planes not
      * live at the same time are shared, and the caller's output planes serve as one of the two
      * sets of level planes (below). */
-    const size_t NF = params->levels_auto ? 10 : 9;
+    const size_t NF = params->levels_auto ? 9 : 8;
     const int ntile = (w + EAW_AUTO_TILE - 1) / EAW_AUTO_TILE;
     float *mem = eaw_ws_get(ws, EAW_WS_AUTO_PLANES, NF * n * sizeof(float));
-    unsigned char *bytes = eaw_ws_get(ws, EAW_WS_AUTO_BYTES, 3 * n + (size_t)ntile * h);
+    unsigned char *bytes = eaw_ws_get(ws, EAW_WS_AUTO_BYTES, 4 * n + (size_t)ntile * h);
     int *order = malloc((size_t)h * sizeof *order);
     /* Allocated further on; every exit goes through done:, which frees them all. */
     float *gcopy = NULL, *ones = NULL;
@@ -404,11 +405,13 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
         ia[c] = params->levels % 2 ? mem + (size_t)c * n : out[c];
         ib[c] = params->levels % 2 ? out[c] : mem + (size_t)c * n;
     }
-    float *va = mem + 3 * n, *vb = mem + 4 * n, *valid = mem + 5 * n;
-    float *ipfoot = mem + 6 * n, *beta = mem + 7 * n, *den = mem + 8 * n;
+    /* vb and β's own plane are next to each other: the moments estimator's scratch. */
+    float *va = mem + 3 * n, *valid = mem + 4 * n, *ipfoot = mem + 5 * n;
+    float *vb = mem + 6 * n, *beta = mem + 7 * n;
     /* The luminance is needed by the estimators (before level 0 writes ib) and by levels_auto. */
-    float *lum = params->levels_auto ? mem + 9 * n : ib[1];
-    unsigned char *fixed = bytes, *bg = bytes + n, *done = bytes + 2 * n, *active = bytes + 3 * n;
+    float *lum = params->levels_auto ? mem + 8 * n : ib[1];
+    unsigned char *fixed = bytes, *bg = bytes + n, *done = bytes + 2 * n, *den = bytes + 3 * n;
+    unsigned char *active = bytes + 4 * n;
 
     /* Which terms run: an absent or (with skips) constant AOV is not evaluated. */
     /* Alpha 0 is handled as background: untouched, and nobody's neighbour. */
@@ -583,15 +586,15 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
     if (pos)
         ffoot = ip_now ? eaw_auto_footprint_isa(pos, valid, w, h, threads, isa_used, ipfoot)
                        : eaw_auto_footprint_raw_isa(pos, valid, w, h, threads, isa_used, ipfoot);
-    /* Without its own β plane, den takes that plane (pages never touched cost nothing). */
-    if (!keep_ip) den = beta, beta = ipfoot;
+    /* β in place of 1 / f^2 when that is not kept (its own plane is then never touched, and
+     * untouched pages cost nothing). */
+    if (!keep_ip) beta = ipfoot;
     if (vsrc != 1) {
         vsrc = est == 1 ? 2 : 3;
         if (est == 1) {
-            /* Planes 7 and 8 (β's own and den, or den and an unused one) are written only
-             * later: the estimator's scratch. */
+            /* vb and β's own plane are written only later: the estimator's scratch. */
             if (eaw_auto_var_moments_isa(lum, valid, nrm, pos, ipfoot, w, h, threads, isa_used, va,
-                                         mem + 7 * n) != EAW_OK)
+                                         vb) != EAW_OK)
                 goto nomem;
         } else
             eaw_auto_var_mad(lum, valid, w, h, threads, va);

@@ -14,11 +14,13 @@ void eaw_auto_blur3_row(const float *src, int w, int h, int y, float *v, float *
     ak_blur_row(src, w, h, y, v, dst);
 }
 
-void eaw_auto_den_row(const float *ok, int w, int h, int y, float *v, float *den)
+void eaw_auto_den_row(const float *ok, int w, int h, int y, float *v, unsigned char *den)
 {
-    float *d = den + (size_t)y * w;
+    unsigned char *d = den + (size_t)y * w;
     const float *k = ok + (size_t)y * w;
-    ak_blur_row(ok, w, h, y, v, d);
+    float *b = v + w + 2;
+    ak_blur_row(ok, w, h, y, v, b);
+    /* Sums of sixteenths in [0, 1], each exact in float. */
     for (int x = 0; x < w; x++)
-        d[x] = k[x] > 0 ? d[x] : 0.0f;
+        d[x] = k[x] > 0 ? (unsigned char)(b[x] * 16.0f) : 0;
 }

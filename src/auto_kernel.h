@@ -25,11 +25,13 @@
  */
 typedef struct eaw_auto_level {
     int w, h;
-    long long s;              /* step 2^i */
-    const float *c[3];        /* demodulated colour of this level (finite) */
-    const float *var;         /* its luminance variance (finite; 0 where ok is 0) */
-    const float *ok;          /* 1 = filtered and a neighbour, 0 = neither */
-    const float *den;         /* g3x3(ok) where ok is 1, else 0: α's denominator (every level) */
+    long long s;       /* step 2^i */
+    const float *c[3]; /* demodulated colour of this level (finite) */
+    const float *var;  /* its luminance variance (finite; 0 where ok is 0) */
+    const float *ok;   /* 1 = filtered and a neighbour, 0 = neither */
+    /* 16 g3x3(ok) where ok is 1, else 0: α's denominator (every level); g3x3's weights are
+     * sixteenths, so a byte holds it exactly. */
+    const unsigned char *den;
     const float *b;           /* β per pixel, read only with the position term */
     const float *n[3], *p[3]; /* guide planes (finite); NULL = term off */
     float kn, kps;
@@ -88,8 +90,8 @@ double eaw_auto_guide_exponent(const eaw_auto_level *L, size_t p, size_t q);
  * floats (auto_kernel.c; for passes that use the blur of a row at once). */
 void eaw_auto_blur3_row(const float *src, int w, int h, int y, float *v, float *dst);
 
-/* Row y of den (eaw_auto_level) from ok, through v (w + 2 floats). */
-void eaw_auto_den_row(const float *ok, int w, int h, int y, float *v, float *den);
+/* Row y of den (eaw_auto_level) from ok, through v (2 w + 2 floats). */
+void eaw_auto_den_row(const float *ok, int w, int h, int y, float *v, unsigned char *den);
 
 #ifdef EAW_AUTO_KERNEL_IMPL
 /*
@@ -137,16 +139,18 @@ static void ak_alpha_row(const eaw_auto_level *L, long long y, float *scratch, f
     const float sqrt_log2e = 1.20112241f, sl = L->sl, eps = L->eps;
     const int w = L->w, h = L->h;
     float *v = scratch, *g = v + w + 2;
-    const float *e = L->den + (size_t)y * w;
+    const unsigned char *e = L->den + (size_t)y * w;
     ak_blur_row(L->var, w, h, (int)y, v, g);
-    /* den >= 1/4 at an ok pixel (its own tap), 0 elsewhere. */
+    /* 16 den >= 4 at an ok pixel (its own tap), 0 elsewhere; e / 16 is exact. */
 #pragma omp simd
     for (int x = 0; x < w; x++) {
-        float d = e[x] > 0 ? e[x] : 1.0f;
+        const int ei = e[x];
+        const uint32_t m = 0u - (uint32_t)(ei != 0);
+        float d = ei ? (float)ei * 0.0625f : 1.0f;
         float a = sqrtf(sqrt_log2e / (sl * sqrtf(g[x] / d) + eps));
         uint32_t u;
         memcpy(&u, &a, sizeof u);
-        u = e[x] > 0 ? u | 0x80000000u : 0u;
+        u = (u | 0x80000000u) & m;
         memcpy(&ar[x], &u, sizeof u);
     }
 }
