@@ -682,9 +682,33 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
      * as read); at and above the default it is the bench-tuned k. */
     const float kclamp =
         sl < EAW_AUTO_SIGMA_L ? EAW_AUTO_CLAMP_K * (EAW_AUTO_SIGMA_L / sl) : EAW_AUTO_CLAMP_K;
+    /* The variance AOV is a per-pixel sample variance, of as few samples as the pixel had: at
+     * 4 spp its relative error is about 0.8, and SVGF's g3x3 before α (plus its temporal
+     * accumulation, which a single frame lacks) leaves much of that. It is smoothed once more
+     * by the same blur over ok pixels (renormalised by den) before level 0, so level 0 sees a
+     * 5x5 binomial in effect: auto/literal at 4 spp 0.247 -> 0.239 on the bench seeds, 0.238
+     * -> 0.231 and 0.274 -> 0.264 on two unseen seed sets, 16 spp 0.247 -> 0.245, 0.228 ->
+     * 0.226, 0.213 -> 0.212. The estimate (vsrc 2, 3) is smooth already (a 5x5 window).
+     * After the clamp, so that a clamped firefly's variance is not spread (its neighbours'
+     * tolerance would widen: see clamp_fireflies); into vb, free until level 0. */
     if (clamp_fireflies(ia, va, params->levels_auto ? lum : NULL, valid, w, h, threads, kclamp, vb,
                         den, &nclamped) < 0)
         goto nomem;
+    if (vsrc == 1) {
+#pragma omp parallel num_threads(threads) reduction(| : nomem)
+        {
+            float *g = malloc((size_t)(2 * w + 2) * sizeof *g);
+            nomem = !g;
+#pragma omp for schedule(static)
+            for (int y = 0; y < h; y++)
+                if (g) eaw_auto_var_smooth_row(va, den, w, h, y, g, vb + (size_t)y * w);
+            free(g);
+        }
+        if (nomem) goto nomem;
+        float *t = va;
+        va = vb;
+        vb = t;
+    }
 
     /* ε keeps the denominator positive where the variance is 0, relative to the image's level
      * so that the weight does not depend on the units of the colour. */

@@ -24,3 +24,18 @@ void eaw_auto_den_row(const float *ok, int w, int h, int y, float *v, unsigned c
     for (int x = 0; x < w; x++)
         d[x] = k[x] > 0 ? (unsigned char)(b[x] * 16.0f) : 0;
 }
+
+void eaw_auto_var_smooth_row(const float *var, const unsigned char *den, int w, int h, int y,
+                             float *v, float *dst)
+{
+    const unsigned char *d = den + (size_t)y * w;
+    float *g = v + w + 2;
+    ak_blur_row(var, w, h, y, v, g);
+    /* Both sides of the select computed (the loop vectorises); d / 16 is exact. */
+#pragma omp simd
+    for (int x = 0; x < w; x++) {
+        const int di = d[x];
+        const float q = g[x] / (di ? (float)di * 0.0625f : 1.0f);
+        dst[x] = di ? q : 0.0f;
+    }
+}

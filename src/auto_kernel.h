@@ -93,6 +93,12 @@ void eaw_auto_blur3_row(const float *src, int w, int h, int y, float *v, float *
 /* Row y of den (eaw_auto_level) from ok, through v (2 w + 2 floats). */
 void eaw_auto_den_row(const float *ok, int w, int h, int y, float *v, unsigned char *den);
 
+/* Row y of the variance AOV's extra smoothing before level 0 (auto_filter.h): g3x3(var) / den
+ * where den is nonzero (the blur over ok pixels renormalised; var is 0 where ok is 0), else 0,
+ * into dst[0..w), through v (2 w + 2 floats). */
+void eaw_auto_var_smooth_row(const float *var, const unsigned char *den, int w, int h, int y,
+                             float *v, float *dst);
+
 #ifdef EAW_AUTO_KERNEL_IMPL
 /*
  * The includer defines VW, vf and the V_* operations exactly as for atrous_kernel.h (lanes,
