@@ -41,7 +41,9 @@ eaw_result eaw_auto_filter_avx512(const eaw_frame *frame, float *const out[3],
  * - The luminance variance of the pixel mean comes from frame->variance (scaled by the
  *   demodulation), or, when that is absent or zero everywhere (a 1-spp render), from the
  *   local moments of a guided high-pass of the demodulated luminance, capped per tile
- *   (eaw_auto_var_moments, auto.h), or a tile-wise MAD of its finest wavelet detail.
+ *   (eaw_auto_var_moments, auto.h), or a tile-wise MAD of its finest wavelet detail. A variance
+ *   AOV is smoothed once more by g3x3 after the clamp (eaw_auto_var_smooth_row; why: at that
+ *   pass below).
  * - Before level 0, fireflies are clamped to EAW_AUTO_CLAMP_K noise deviations above their 5x5
  *   neighbours' mean (clamp_fireflies).
  * - Each level i (step 2^i) weights a tap by h(q) exp(-(l(p)-l(q))^2 / (D(p) D(q))

@@ -83,8 +83,8 @@ double eaw_auto_guide_exponent(const eaw_auto_level *L, size_t p, size_t q);
 /* α of a row, computed by the row kernels (kept as -α, see ak_alpha_row): α = 0 where ok is 0, else
  * from g3x3(var) / den with den = g3x3(ok) (g3x3: the binomial 3x3 blur (1/4, 1/2, 1/4)^2, taps
  * outside the image dropped, so var / den is the blur over ok pixels renormalised: var is 0 where
- * ok is 0). ok does not change between levels, so den is one plane that auto.c computes once
- * (eaw_auto_den_row) where each level's α rows blurred ok again. */
+ * ok is 0). ok does not change between levels, so den is one byte plane that the clamp sweep
+ * (auto_filter.h) computes once (eaw_auto_den_row) where each level's α rows blurred ok again. */
 
 /* Row y of g3x3(src), unnormalised, into dst[0..w), through the caller's buffer v of w + 2
  * floats (auto_kernel.c; for passes that use the blur of a row at once). */

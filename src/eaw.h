@@ -106,9 +106,9 @@ typedef struct eaw_params {
 void eaw_params_default(eaw_params *p);
 
 /* Scratch memory kept between calls. eaw_filter allocates its scratch planes (in auto mode about
- * 9 planes of width*height floats) and frees them before returning; fresh pages from the system
- * are zeroed on first touch, which in a loop over frames or light passes is a tenth of auto
- * mode's filter time at 1080p. eaw_filter_ws with a workspace takes its scratch from the
+ * 8 planes of width*height floats and 4 of bytes) and frees them before returning; fresh pages
+ * from the system are zeroed on first touch, which in a loop over frames or light passes is a
+ * tenth of auto mode's filter time at 1080p. eaw_filter_ws with a workspace takes its scratch from the
  * workspace instead and leaves it there, grown to the largest call so far, for the next call;
  * results are bit-identical with or without one. A workspace serves one call at a time: a call
  * that finds it in use by another returns EAW_ERR_ARG (use one per thread). */
