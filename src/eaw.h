@@ -108,8 +108,8 @@ void eaw_params_default(eaw_params *p);
 /* Scratch memory kept between calls. eaw_filter allocates its scratch planes (in auto mode about
  * 8 planes of width*height floats and 4 of bytes) and frees them before returning; fresh pages
  * from the system are zeroed on first touch, which in a loop over frames or light passes is a
- * tenth of auto mode's filter time at 1080p. eaw_filter_ws with a workspace takes its scratch from the
- * workspace instead and leaves it there, grown to the largest call so far, for the next call;
+ * tenth of auto mode's filter time at 1080p. eaw_filter_ws with a workspace takes its scratch from
+ * the workspace instead and leaves it there, grown to the largest call so far, for the next call;
  * results are bit-identical with or without one. A workspace serves one call at a time: a call
  * that finds it in use by another returns EAW_ERR_ARG (use one per thread). */
 typedef struct eaw_workspace eaw_workspace;
