@@ -3,6 +3,7 @@
 #define EAW_ATROUS_INTERNAL_H
 
 #include "eaw.h"
+#include "planes.h"
 
 #include <stdlib.h>
 
@@ -22,9 +23,6 @@ void eaw_ws_put(eaw_workspace *ws, void *block);
 /* 1 when the call may use ws (NULL, or not in use by another call); eaw_ws_leave releases it. */
 int eaw_ws_enter(eaw_workspace *ws);
 void eaw_ws_leave(eaw_workspace *ws);
-/* A fresh block for planes (huge-page aligned from 2 MiB); *got (may be NULL) the bytes
- * allocated. */
-void *eaw_alloc_planes(size_t bytes, size_t *got);
 
 /* One filter run after argument checking. A guide plane set is NULL when its term is off
  * (AOV absent or σ = INFINITY); then that term is not evaluated at all. */

@@ -12,6 +12,7 @@
 #include "colorspace.h"
 #include "imageio.h"
 #include "json.h"
+#include "planes.h"
 #include "preview_out.h"
 
 static double now(void)
@@ -120,7 +121,7 @@ static eaw_result background_from_depth(eaw_denoise_job *j, const float *depth, 
 {
     size_t n = (size_t)j->frame.width * (size_t)j->frame.height;
     free(j->background);
-    j->background = malloc(n * sizeof(float));
+    j->background = eaw_alloc_planes(n * sizeof(float), NULL);
     if (!j->background) {
         snprintf(err, errlen, "out of memory");
         return EAW_ERR_NOMEM;
@@ -161,7 +162,7 @@ static eaw_result load_emission(eaw_denoise_job *j, eaw_exr *in, int part, const
                     in->parts[part].channels[eaw_exr_find(&in->parts[part], nm[c])].data;
                 if (!d) continue;
                 if (!j->emission[c]) {
-                    j->emission[c] = calloc(n, sizeof(float));
+                    j->emission[c] = eaw_calloc_planes(n, sizeof(float));
                     if (!j->emission[c]) {
                         snprintf(err, errlen, "out of memory");
                         return EAW_ERR_NOMEM;
@@ -420,7 +421,7 @@ eaw_result eaw_denoise_filter(eaw_denoise_job *j, char *err, size_t errlen, cons
     *errfile = o->input;
     size_t npix = (size_t)st->width * (size_t)st->height;
     for (int i = 0; i < 3; i++) {
-        j->out[i] = malloc(npix * sizeof(float));
+        j->out[i] = eaw_alloc_planes(npix * sizeof(float), NULL);
         if (!j->out[i]) {
             snprintf(err, errlen, "out of memory for a %dx%d image", st->width, st->height);
             return EAW_ERR_NOMEM;

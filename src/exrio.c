@@ -2,6 +2,7 @@
  */
 #include "exrio_imf.h"
 #include "exrio_internal.h"
+#include "planes.h"
 
 #include <openexr.h>
 
@@ -671,9 +672,9 @@ eaw_result eaw_exr_load(eaw_exr *f, int part, const char *const *names, int nnam
             continue;
         }
         if (ch->type == EAW_PIXEL_UINT)
-            ch->udata = malloc(n * sizeof(uint32_t));
+            ch->udata = eaw_alloc_planes(n * sizeof(uint32_t), NULL);
         else
-            ch->data = malloc(n * sizeof(float));
+            ch->data = eaw_alloc_planes(n * sizeof(float), NULL);
         if (!ch->data && !ch->udata) {
             res = EAW_ERR_NOMEM;
             set_err(err, errlen, "out of memory for channel '%s'", ch->name);

@@ -1,6 +1,7 @@
 /* image.c: building and freeing the in-memory planar parts that exrio reads into and writes from.
  */
 #include "exrio_internal.h"
+#include "planes.h"
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -61,7 +62,7 @@ eaw_result eaw_part_set_channel(eaw_part *p, int i, const char *name, eaw_pixel_
     eaw_channel *c = &p->channels[i];
     size_t n = (size_t)p->width * (size_t)p->height;
     char *nm = dup_str(name);
-    void *plane = type == EAW_PIXEL_UINT ? calloc(n, sizeof(uint32_t)) : calloc(n, sizeof(float));
+    void *plane = eaw_calloc_planes(n, type == EAW_PIXEL_UINT ? sizeof(uint32_t) : sizeof(float));
     if (!nm || !plane) {
         free(nm);
         free(plane);

@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "json.h"
+#include "planes.h"
 
 /*
  * Blender's light passes are already demodulated: "BSDF color is not included in this pass"
@@ -311,7 +312,7 @@ static eaw_result run_passes(eaw_passes *ps, const eaw_frame *guides,
             fr.color[c] = ps->in[k][c];
             fr.albedo[c] = NULL;   /* the pass is demodulated already */
             fr.emission[c] = NULL; /* Emit and Env are added back whole */
-            ps->out[k][c] = malloc(n * sizeof(float));
+            ps->out[k][c] = eaw_alloc_planes(n * sizeof(float), NULL);
             if (!ps->out[k][c]) {
                 free(mask);
                 snprintf(err, errlen, "out of memory");

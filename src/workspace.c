@@ -1,7 +1,6 @@
 /* workspace.c: scratch memory that eaw_filter_ws keeps between calls (eaw_workspace). */
 #include <stdatomic.h>
 #include <stdlib.h>
-#include <sys/mman.h>
 
 #include "atrous_internal.h"
 
@@ -52,25 +51,6 @@ int eaw_ws_enter(eaw_workspace *ws)
 void eaw_ws_leave(eaw_workspace *ws)
 {
     if (ws) atomic_flag_clear(&ws->busy);
-}
-
-/* Planes of 2 MiB and more are 2 MiB-aligned and advised for transparent huge pages: in 4 KiB
- * pages their first touch took about a third of auto mode's set-up passes (26k page faults at
- * 1080p); in huge pages it is ~50 faults (Linux; elsewhere an ordinary allocation). */
-void *eaw_alloc_planes(size_t bytes, size_t *got)
-{
-    const size_t huge = (size_t)1 << 21;
-    if (bytes < huge) {
-        if (got) *got = bytes;
-        return malloc(bytes ? bytes : 1);
-    }
-    bytes = (bytes + huge - 1) & ~(huge - 1);
-    void *m = aligned_alloc(huge, bytes);
-#ifdef MADV_HUGEPAGE
-    if (m) madvise(m, bytes, MADV_HUGEPAGE); /* advice only: failure changes nothing */
-#endif
-    if (got) *got = bytes;
-    return m;
 }
 
 void *eaw_ws_get(eaw_workspace *ws, int slot, size_t bytes)
