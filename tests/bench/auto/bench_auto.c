@@ -122,7 +122,11 @@ static void print_load(const char *when)
 
 /* 1080p timing: literal (EAW_ISA_AUTO, the same 5 levels) and each auto variant run in turn,
  * reps rounds, so that the machine's load hits all of them alike; medians of wall and CPU
- * (all threads) seconds, and the median of the per-round ratios. */
+ * (all threads) seconds, and the median of the per-round ratios. When a variant keeps a
+ * workspace, literal mode runs with one of its own too (the row "literal ws"), and those
+ * variants' ratios are against it: literal's scratch from the heap is reused memory in a warm
+ * loop but not always (fresh pages when the heap was trimmed, on a machine whose page faults
+ * were slow they cost literal up to a third of its time), so like is compared with like. */
 static int time_1080(const char *dir, const char *const *variants, int nvar, int reps, int cold,
                      int threads)
 {
@@ -132,7 +136,17 @@ static int time_1080(const char *dir, const char *const *variants, int nvar, int
     if (!load("bench_auto", path, &m, 1)) return 1;
     size_t n = (size_t)m.w * m.h;
     float *o[3] = {malloc(n * 4), malloc(n * 4), malloc(n * 4)};
-    enum { MAXV = 17, MAXR = 64 };
+    enum { MAXV = 18, MAXR = 64 };
+    int any_ws = 0;
+    for (int v = 0; v < nvar; v++) {
+        eaw_params p;
+        int frm = 0;
+        eaw_params_default(&p);
+        apply_variant(variants[v], &p, &frm);
+        any_ws |= (frm & VF_WS) != 0;
+    }
+    const int lws = any_ws ? nvar + 1 : -1; /* the index of literal with a workspace */
+    int uses_ws[MAXV] = {0};
     if (reps < 1) reps = 1;
     if (reps > MAXR) reps = MAXR;
     static double wall[MAXV][MAXR], cpu[MAXV][MAXR], ratio[MAXV][MAXR];
@@ -145,13 +159,13 @@ static int time_1080(const char *dir, const char *const *variants, int nvar, int
            nth, cold ? "; cold: the heap trimmed before every call, as in a single-frame run" : "");
     print_load("start");
     for (int r = 0; r < reps; r++)
-        for (int v = 0; v <= nvar; v++) {
+        for (int v = 0; v <= nvar + any_ws; v++) {
             eaw_params p;
             eaw_params_default(&p);
             p.threads = threads;
             eaw_frame fr;
-            int frm = 0;
-            if (v == 0) {
+            int frm = v == lws ? VF_WS : 0;
+            if (v == 0 || v == lws) {
                 p.sigma_color = 0.5f;
                 p.sigma_position = 0.25f;
                 p.sigma_normal = 0.3f;
@@ -170,23 +184,34 @@ static int time_1080(const char *dir, const char *const *variants, int nvar, int
             if (eaw_filter_ws(&fr, o, &p, &rep, ws[v]) != EAW_OK) return 1;
             wall[v][r] = now_s() - t0;
             cpu[v][r] = cpu_s() - c0;
-            ratio[v][r] = wall[v][r] / wall[0][r];
+            uses_ws[v] = (frm & VF_WS) != 0;
             lv[v] = rep.levels_run;
             isa[v] = rep.isa_used;
         }
     print_load("end");
+    for (int r = 0; r < reps; r++)
+        for (int v = 0; v <= nvar + any_ws; v++)
+            ratio[v][r] = wall[v][r] / wall[uses_ws[v] && v != lws ? lws : 0][r];
     double wl = median_of(wall[0], reps), cl = median_of(cpu[0], reps);
     printf("  literal  %-8s wall %.3f s  cpu %.3f s\n", eaw_isa_name(isa[0]), wl, cl);
+    double wlw = wl, clw = cl;
+    if (any_ws) {
+        wlw = median_of(wall[lws], reps), clw = median_of(cpu[lws], reps);
+        printf("  literal  %-8s wall %.3f s  cpu %.3f s  wall/literal %.2fx (per-round median "
+               "%.2fx)  [ws=1]\n",
+               eaw_isa_name(isa[lws]), wlw, clw, wlw / wl, median_of(ratio[lws], reps));
+    }
     for (int v = 1; v <= nvar; v++) {
         double wa = median_of(wall[v], reps), ca = median_of(cpu[v], reps);
-        printf("  auto     %-8s wall %.3f s  cpu %.3f s  wall/literal %.2fx (per-round median "
+        const double bw = uses_ws[v] ? wlw : wl, bc = uses_ws[v] ? clw : cl;
+        printf("  auto     %-8s wall %.3f s  cpu %.3f s  wall/literal%s %.2fx (per-round median "
                "%.2fx)  cpu/literal %.2fx  levels_run %d  [%s]\n",
-               eaw_isa_name(isa[v]), wa, ca, wa / wl, median_of(ratio[v], reps), ca / cl, lv[v],
-               variants[v - 1]);
+               eaw_isa_name(isa[v]), wa, ca, uses_ws[v] ? " ws" : "", wa / bw,
+               median_of(ratio[v], reps), ca / bc, lv[v], variants[v - 1]);
     }
     for (int c = 0; c < 3; c++)
         free(o[c]);
-    for (int v = 0; v <= nvar; v++)
+    for (int v = 0; v <= nvar + any_ws; v++)
         eaw_workspace_free(ws[v]);
     return 0;
 }
