@@ -7,10 +7,10 @@
 /*
  * Auto mode at 1080p takes about 70 MB of scratch planes per call. Fresh from the system they are
  * zeroed by the kernel on first touch, which cost auto mode about a tenth of its filter time in a
- * loop over frames, while literal mode's smaller planes came back from the C library's heap
- * already mapped (tests/bench/auto, --time-1080 with and without a workspace). A workspace keeps
- * each slot's block for the next call instead; the values a call computes never depend on what
- * a block held before (every plane is written before it is read).
+ * loop over frames (tests/bench/auto, --time-1080 with and without a workspace); literal mode's
+ * smaller planes, from the C library's heap, came back already mapped only some of the time. A
+ * workspace keeps each slot's block for the next call instead; the values a call computes never
+ * depend on what a block held before (every plane is written before it is read).
  */
 struct eaw_workspace {
     void *block[EAW_WS_SLOTS];
@@ -55,10 +55,12 @@ void eaw_ws_leave(eaw_workspace *ws)
 
 void *eaw_ws_get(eaw_workspace *ws, int slot, size_t bytes)
 {
-    /* Without a workspace each mode allocates as it always did: auto's planes huge-page
-     * aligned, literal's from malloc (which a loop over frames gets back from the heap). */
-    if (!ws)
-        return slot < EAW_WS_LIT_TMP ? eaw_alloc_planes(bytes, NULL) : malloc(bytes ? bytes : 1);
+    /* Without a workspace every block is fresh, huge-page advised. Literal's came from malloc
+     * once, on the grounds that a loop over frames gets it back from the heap, but a single-frame
+     * run (the command line) never does, and bench_auto's loop did not either: literal took
+     * 0.069-0.075 s per call against 0.052 s with a workspace, and 0.053-0.055 s advised; its
+     * filter on the command line 0.097 -> 0.055 s (1080p, 2 threads, medians). */
+    if (!ws) return eaw_alloc_planes(bytes, NULL);
     if (ws->block[slot] && ws->size[slot] >= bytes) return ws->block[slot];
     free(ws->block[slot]);
     ws->block[slot] = eaw_alloc_planes(bytes, &ws->size[slot]);
