@@ -1,6 +1,7 @@
 /* bench.c: `make bench`: filter time against error on the tracer scenes, side by side with the
  * literal path, plain à-trous, a Gaussian blur, the unfiltered input and (when installed)
  * Open Image Denoise; writes results.csv and the data for the time-vs-relMSE plot. */
+#include <malloc.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -267,6 +268,11 @@ static int run_cli(const char *eawdenoise, const char *path, const char *outdir,
     snprintf(log, sizeof log, "%s/bench_cli.log", outdir);
     fflush(stdout);
     fflush(csv);
+    /* The child's ru_maxrss starts at this process's RSS at the fork (Linux carries the old
+     * address space's high-water mark across exec), so the heap is handed back first: with the
+     * freed planes of the 1080p frames still mapped, the Blender-style copy's runs once read
+     * 378 MB where eawdenoise itself peaks at 192 (/usr/bin/time). */
+    malloc_trim(0);
     double t0 = now_s();
     pid_t pid = fork();
     if (pid == 0) {
