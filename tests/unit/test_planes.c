@@ -62,7 +62,9 @@ int main(void)
             /* A tail of at least half a huge page is advised with the rest (1080p: 1.9 of 2 MiB
              * used), a smaller one is not (2 MiB + 1 byte: the tail page would be backed whole). */
             CHECK(head == 1);
-            if (sizes[k] > 2 * MIB) CHECK(advised(m + 2 * MIB) == (k == 1 ? 0 : 1));
+            /* The tail's own huge page (for 1080p the fourth, not just any past the first). */
+            const size_t full = sizes[k] & ~(2 * MIB - 1);
+            if (sizes[k] > full) CHECK(advised(m + full) == (k == 1 ? 0 : 1));
         }
 #else
         CHECK(head != 1);
