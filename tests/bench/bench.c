@@ -271,7 +271,8 @@ static int run_cli(const char *eawdenoise, const char *path, const char *outdir,
     /* The child's ru_maxrss starts at this process's RSS at the fork (Linux carries the old
      * address space's high-water mark across exec), so the heap is handed back first: with the
      * freed planes of the 1080p frames still mapped, the Blender-style copy's runs once read
-     * 378 MB where eawdenoise itself peaks at 192 (/usr/bin/time). */
+     * 378 MB where eawdenoise itself peaks at 158 (the next run; /usr/bin/time on an all-half
+     * copy: 162). */
     malloc_trim(0);
     double t0 = now_s();
     pid_t pid = fork();
