@@ -112,6 +112,10 @@ void eaw_auto_var_smooth_row(const float *var, const unsigned char *den, int w, 
 #include <stdlib.h>
 
 #define ALWAYS_INLINE inline __attribute__((always_inline))
+/* The loops over the three channels unrolled completely, as in atrous_kernel.h (EAW_UNROLL3): left
+ * rolled, GCC 12 kept the centre's vectors and sums in memory (about 30 stack accesses per
+ * 16-pixel block at AVX-512) and the level kernel took 7% longer (measured). */
+#define AK_UNROLL3 _Pragma("GCC unroll 3")
 /* GCC vectorises these plain loops when told to; clang vectorises them where it can by itself
  * and warns (-Wpass-failed) about the inlined copies it cannot. */
 #if defined(__clang__)
@@ -276,6 +280,7 @@ static ALWAYS_INLINE void ak_centre(const akrow *R, akctr *C, long long x0, int 
     const eaw_auto_level *L = R->L;
     const long long o = R->yo;
     vf c[3];
+    AK_UNROLL3
     for (int ch = 0; ch < 3; ch++) {
         c[ch] = AK_LD(L->c[ch], o, x0, part);
         C->n[ch] = C->p[ch] = V_SET1(0.0f);
@@ -287,6 +292,7 @@ static ALWAYS_INLINE void ak_centre(const akrow *R, akctr *C, long long x0, int 
     if (hp) C->bk = V_SET1(L->kps) * AK_LD(L->b, o, x0, part);
     C->l = ak_lum(c);
     C->sw = V_SET1(AK_H00) * ak_okbit(C->a);
+    AK_UNROLL3
     for (int ch = 0; ch < 3; ch++)
         C->s[ch] = C->sw * c[ch];
     C->sv = C->sw * C->sw * AK_LD(L->var, o, x0, part);
@@ -324,6 +330,7 @@ static ALWAYS_INLINE void ak_fwd(const akrow *R, akctr *C, long long x0, int k, 
         part = part0 || qa < 0 || qa + VW > R->w;
     }
     vf qc[3], qn[3], qp[3];
+    AK_UNROLL3
     for (int ch = 0; ch < 3; ch++)
         qc[ch] = AK_LD(L->c[ch], ro, qa, part);
     vf t = V_SET1(ak_log2h[dy + 2][AK_FDX[k] + 2]);
@@ -331,11 +338,13 @@ static ALWAYS_INLINE void ak_fwd(const akrow *R, akctr *C, long long x0, int k, 
     const vf u = (C->a * aq) * (C->l - ak_lum(qc));
     t = V_FNMA(u, u, t);
     if (hn) {
+        AK_UNROLL3
         for (int ch = 0; ch < 3; ch++)
             qn[ch] = AK_LD(L->n[ch], ro, qa, part);
         t = V_FNMA(V_SET1(L->kn), ak_dist3(C->n, qn), t);
     }
     if (hp) {
+        AK_UNROLL3
         for (int ch = 0; ch < 3; ch++)
             qp[ch] = AK_LD(L->p[ch], ro, qa, part);
         t = V_FNMA(C->bk * AK_LD(L->b, ro, qa, part), ak_dist3(C->p, qp), t);
@@ -363,6 +372,7 @@ static ALWAYS_INLINE void ak_bwd(const akrow *R, akctr *C, long long x0, int k, 
     }
     /* The ring's zero pads make W_k = 0 for qa outside the row. */
     vf wt = V_LOAD(R->bw[dy] + k * R->stride + qa), qc[3];
+    AK_UNROLL3
     for (int ch = 0; ch < 3; ch++)
         qc[ch] = AK_LD(L->c[ch], ro, qa, part);
     ak_acc(C, wt, qc, L->var, ro, qa, part, R->w, wv);
@@ -388,6 +398,7 @@ static ALWAYS_INLINE void ak_finish(const akrow *R, akctr *C, long long x0, long
     const long long o = R->yo;
     const vf off = V_SET1(1.0f) - ak_okbit(C->a);
     const vf inv = V_SET1(1.0f) / (C->sw + off);
+    AK_UNROLL3
     for (int ch = 0; ch < 3; ch++)
         ak_store(L->o[ch] + o + x0, V_FMA(off, AK_LD(L->c[ch], o, x0, part), C->s[ch] * inv), nl);
     if (wv)
@@ -465,6 +476,7 @@ static void ak_skip(const akrow *R, long long x0)
         V_STORE(R->fw + k * R->stride + x0, V_SET1(0.0f));
     long long nl = x0 + VW > R->w ? R->w - x0 : VW;
     size_t bytes = (size_t)nl * sizeof(float);
+    AK_UNROLL3
     for (int ch = 0; ch < 3; ch++)
         memcpy(L->o[ch] + R->yo + x0, L->c[ch] + R->yo + x0, bytes);
     if (L->want_var) memcpy(L->ovar + R->yo + x0, L->var + R->yo + x0, bytes);
