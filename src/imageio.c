@@ -9,6 +9,7 @@
 
 #include "oiio_io.h"
 #include "pfm.h"
+#include "planes.h"
 
 static const struct {
     const char *ext;
@@ -61,7 +62,7 @@ static eaw_result wrap(const char *path, int w, int h, int nch, float *planes[4]
     float *rgb[3] = {planes[0], ncol == 3 ? planes[1] : NULL, ncol == 3 ? planes[2] : NULL};
     float *a = alpha ? planes[nch - 1] : NULL;
     for (int i = 1; i < 3 && f && p; i++)
-        if (!rgb[i] && (rgb[i] = malloc(n * sizeof(float))))
+        if (!rgb[i] && (rgb[i] = eaw_alloc_planes(n * sizeof(float), NULL)))
             memcpy(rgb[i], planes[0], n * sizeof(float));
     if (f) f->path = strdup(path);
     if (!f || !p || !f->path || !rgb[1] || !rgb[2] ||

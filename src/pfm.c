@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "imageio.h"
+#include "planes.h"
 
 static void set_err(char *err, size_t len, const char *fmt, const char *a)
 {
@@ -92,7 +93,7 @@ eaw_result eaw_pfm_read(const char *path, size_t max_bytes, int *width, int *hei
     }
     rows = malloc(total * sizeof(float));
     for (int i = 0; i < c; i++)
-        planes[i] = malloc(n * sizeof(float));
+        planes[i] = eaw_alloc_planes(n * sizeof(float), NULL); /* as EXR channels are */
     if (!rows || !planes[0] || (c == 3 && (!planes[1] || !planes[2]))) {
         set_err(err, errlen, "out of memory%s", "");
         r = EAW_ERR_NOMEM;
