@@ -2,11 +2,14 @@
  * gate on thresholds, draw where the error sits. */
 #include <errno.h>
 #include <getopt.h>
+#include <limits.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "aov.h"
@@ -19,6 +22,13 @@
 #define PROG "eawdiff"
 #define MAX_FAIL EAW_DIFF_MAX_FAIL
 #define MAXC EAW_METRICS_MAX_CHANNELS
+/* The largest --ppd. FLIP's widest filter (the CSF's) has a radius of about 0.135 ppd pixels,
+ * so its cost per pixel and its kernels grow with ppd: 1e9 asked for 18 GB. The densest real
+ * viewing is far below 1000: a 600 dpi print at 50 cm is ~206 ppd, an 8K 32" monitor at 1 m
+ * ~190, a 460 ppi phone at 25 cm ~80. At 1000 the filter is 273 taps wide and a 1080p frame
+ * takes 10 s instead of 1.8 s at the default (2 threads, --no-ssim): slow but bounded; any
+ * larger value can only be a typo. */
+#define MAX_PPD 1000.0
 
 enum { EXIT_WITHIN = 0, EXIT_ABOVE = 1, EXIT_TROUBLE = 2 };
 
@@ -39,7 +49,7 @@ static void usage(FILE *out)
         "\n"
         "Metrics (all of them are always reported):\n"
         "      --peak P             PSNR peak value (default 1): 10 log10(P^2 / MSE)\n"
-        "      --ppd N              FLIP pixels per degree (default 67.02)\n"
+        "      --ppd N              FLIP pixels per degree, 1 to 1000 (default 67.02)\n"
         "      --no-ssim, --no-flip skip the costly spatial metrics\n"
         "\n"
         "Display transform (montage; SSIM and FLIP when any of these is given):\n"
@@ -53,15 +63,17 @@ static void usage(FILE *out)
         "                           above it for mse rmse mae max relmse mrse smape flip\n"
         "                           nonfinite, below it for psnr ssim\n"
         "      --diff-image FILE    false-colour PNG of the per-pixel error, with a scale\n"
+        "                           (FILE ends in .png and is none of the inputs)\n"
         "      --diff-max V         top of the error scale (default: the largest error)\n"
         "      --montage FILE       PNG of reference | test | error, labelled\n"
-        "                           (with several tests: FILE gets .1, .2, ... before .png)\n"
+        "                           (with several tests: FILE gets .1, .2, ... before .png;\n"
+        "                           a run that exits 2 removes the pictures it wrote)\n"
         "      --max-memory SIZE    refuse inputs needing more (e.g. 8G; default half of RAM)\n"
         "  -h, --help               this help\n"
         "  -V, --version            version\n"
         "\n"
-        "Exit status: 0 within every eaw_diff_threshold, 1 above one, 2 trouble (unreadable file,\n"
-        "sizes differ, channels missing, bad usage). See eawdiff(1).\n",
+        "Exit status: 0 within all --fail thresholds, 1 above one, 2 trouble (an unreadable file,\n"
+        "sizes that differ, channels missing, bad usage). See eawdiff(1).\n",
         out);
 }
 
@@ -77,22 +89,45 @@ typedef struct options {
     int nfail;
 } options;
 
-static int usage_error(const char *fmt, const char *a)
+/* "eawdiff: WHAT; see 'eawdiff --help'": every usage error, one line, exit status 2. */
+__attribute__((format(printf, 1, 2))) static int usage_error(const char *fmt, ...)
 {
+    va_list ap;
+    va_start(ap, fmt);
     fprintf(stderr, PROG ": ");
-    fprintf(stderr, fmt, a);
+    vfprintf(stderr, fmt, ap);
     fprintf(stderr, "; see '" PROG " --help'\n");
+    va_end(ap);
     return EXIT_TROUBLE;
 }
 
-static int parse_double(const char *opt, const char *s, double lo, double *out)
+/* A number in [lo, hi]; the message says the range the option takes. */
+static int parse_double(const char *opt, const char *s, double lo, double hi, double *out)
 {
     char *end;
     errno = 0;
     double v = strtod(s, &end);
-    if (errno || end == s || *end || !isfinite(v) || v < lo) {
-        fprintf(stderr, PROG ": %s: '%s' is not a number of at least %g; see '" PROG " --help'\n",
-                opt, s, lo);
+    if (errno || end == s || *end || !isfinite(v) || v < lo || v > hi) {
+        if (isinf(lo) && isinf(hi))
+            usage_error("%s: '%s' is not a number", opt, s);
+        else if (isinf(hi))
+            usage_error("%s: '%s' is not a number of at least %g", opt, s, lo);
+        else
+            usage_error("%s: '%s' is not a number from %g to %g", opt, s, lo, hi);
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+/* A number above 0 (a scale or a peak: 0 would divide by it). */
+static int parse_positive(const char *opt, const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (errno || end == s || *end || !isfinite(v) || !(v > 0)) {
+        usage_error("%s: '%s' is not a number above 0", opt, s);
         return 0;
     }
     *out = v;
@@ -110,23 +145,35 @@ static int parse_size(const char *s, size_t *out)
         if (p && end[1] && strcmp(end + 1, "B") && strcmp(end + 1, "iB")) mul = -1;
     }
     if (errno || end == s || mul < 0 || !(v > 0) || v * mul > 1e18) {
-        fprintf(stderr,
-                PROG ": --max-memory: '%s' is not a size such as 512M or 8G; see '" PROG
-                     " --help'\n",
-                s);
+        usage_error("--max-memory: '%s' is not a size such as 512M or 8G", s);
         return 0;
     }
     *out = (size_t)(v * mul);
     return 1;
 }
 
+/* X,Y,W,H, each field checked for range: sscanf's %d is undefined on overflow and wrapped
+ * 4294967297 to 1, and X + W must not overflow int where the region is checked. */
 static int parse_crop(const char *s, int crop[4])
 {
-    char tail;
-    if (sscanf(s, "%d,%d,%d,%d%c", &crop[0], &crop[1], &crop[2], &crop[3], &tail) != 4 ||
-        crop[2] < 1 || crop[3] < 1) {
-        usage_error("--crop: '%s' is not X,Y,W,H with W and H at least 1", s);
-        return 0;
+    const char *p = s;
+    for (int i = 0; i < 4; i++) {
+        char *end;
+        errno = 0;
+        long long v = strtoll(p, &end, 10);
+        if (end == p || *end != (i < 3 ? ',' : '\0') || (i >= 2 && v < 1 && errno != ERANGE)) {
+            usage_error("--crop: '%s' is not X,Y,W,H with W and H at least 1", s);
+            return 0;
+        }
+        long long lo = i < 2 ? INT_MIN : 1;
+        if (errno == ERANGE || v < lo || v > INT_MAX) {
+            usage_error("--crop: '%.*s' in '%s' is out of range (X and Y from %d to %d, W and H "
+                        "from 1 to %d)",
+                        (int)(end - p), p, s, INT_MIN, INT_MAX, INT_MAX);
+            return 0;
+        }
+        crop[i] = (int)v;
+        p = end + 1;
     }
     return 1;
 }
@@ -147,11 +194,11 @@ static int parse_fail(const char *s, options *o)
         return 0;
     }
     if (o->nfail == MAX_FAIL) {
-        usage_error("--fail: more than 32 thresholds%s", "");
+        usage_error("--fail: more than %d thresholds", MAX_FAIL);
         return 0;
     }
     double v;
-    if (!parse_double("--fail", eq + 1, -INFINITY, &v)) return 0;
+    if (!parse_double("--fail", eq + 1, -INFINITY, INFINITY, &v)) return 0;
     o->fail[o->nfail].id = (eaw_diff_metric)id;
     o->fail[o->nfail].value = v;
     o->nfail++;
@@ -400,6 +447,116 @@ static void numbered_path(const char *path, int index, int count, char *out, siz
     snprintf(out, len, "%.*s.%d%s", (int)(dot - path), path, index + 1, dot);
 }
 
+/* The directory part of path into dir ("." when there is none); returns the base name. */
+static const char *split_dir(const char *path, char *dir, size_t len)
+{
+    const char *slash = strrchr(path, '/');
+    if (!slash) {
+        snprintf(dir, len, ".");
+        return path;
+    }
+    snprintf(dir, len, "%.*s", slash == path ? 1 : (int)(slash - path), path);
+    return slash + 1;
+}
+
+/* 1 if a and b are one file: the same spelling, the same inode when both exist (a symlink, a
+ * hard link, "./a"), or, when neither exists yet, the same name in the same directory. */
+static int same_file(const char *a, const char *b)
+{
+    if (!strcmp(a, b)) return 1;
+    struct stat sa, sb;
+    int ea = stat(a, &sa) == 0, eb = stat(b, &sb) == 0;
+    if (ea || eb) return ea && eb && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    char da[4096], db[4096];
+    const char *ba = split_dir(a, da, sizeof da), *bb = split_dir(b, db, sizeof db);
+    return !strcmp(ba, bb) && stat(da, &sa) == 0 && stat(db, &sb) == 0 && sa.st_dev == sb.st_dev &&
+           sa.st_ino == sb.st_ino;
+}
+
+/* NAME.png, any case, with a NAME: the writer is PNG only, and numbered_path puts the test's
+ * number before the last dot. */
+static int png_name(const char *path)
+{
+    const char *slash = strrchr(path, '/'), *base = slash ? slash + 1 : path;
+    size_t n = strlen(base);
+    return n > 4 && !strcasecmp(base + n - 4, ".png");
+}
+
+/* Before any work: a picture must not replace an input or the other picture, and must be a
+ * .png. Every numbered name is checked, since err.2.png may well be a test image. The inputs
+ * are stat()ed once: a long sequence would otherwise stat n^2 times. */
+static int check_pictures(const options *o, const char *ref, const char *const *tests, int ntests)
+{
+    const char *opt[2] = {"--diff-image", "--montage"}, *name[2] = {o->diff_image, o->montage};
+    for (int k = 0; k < 2; k++)
+        if (name[k] && !png_name(name[k]))
+            return usage_error("%s: '%s' is not NAME.png (pictures are PNG files)", opt[k],
+                               name[k]);
+    if (name[0] && name[1] && same_file(name[0], name[1]))
+        return usage_error("--diff-image '%s' and --montage '%s' are the same file; give each "
+                           "its own",
+                           name[0], name[1]);
+    if (!name[0] && !name[1]) return EXIT_WITHIN;
+    int nin = ntests + 1;
+    struct stat *in = malloc(sizeof *in * (size_t)nin);
+    char *exists = malloc((size_t)nin);
+    if (!in || !exists) {
+        free(in), free(exists);
+        return trouble(PROG, "out of memory", NULL);
+    }
+    for (int i = 0; i < nin; i++)
+        exists[i] = stat(i ? tests[i - 1] : ref, &in[i]) == 0;
+    int rc = EXIT_WITHIN;
+    for (int k = 0; k < 2 && !rc; k++)
+        for (int t = 0; name[k] && t < ntests && !rc; t++) {
+            char path[4096];
+            struct stat st;
+            numbered_path(name[k], t, ntests, path, sizeof path);
+            int e = stat(path, &st) == 0;
+            for (int i = 0; i < nin && !rc; i++) {
+                const char *ip = i ? tests[i - 1] : ref;
+                if (strcmp(path, ip) &&
+                    !(e && exists[i] && st.st_dev == in[i].st_dev && st.st_ino == in[i].st_ino))
+                    continue;
+                if (ntests > 1)
+                    rc = usage_error("%s %s: '%s' would overwrite the %s '%s'", opt[k], name[k],
+                                     path, i ? "test image" : "reference", ip);
+                else
+                    rc = usage_error("%s: '%s' would overwrite the %s '%s'", opt[k], path,
+                                     i ? "test image" : "reference", ip);
+            }
+        }
+    free(in), free(exists);
+    return rc;
+}
+
+/* The pictures this run has put in place: a run that ends in trouble removes them, so that it
+ * never leaves the pictures of some tests of a set it did not finish. */
+typedef struct written {
+    char **path;
+    int n;
+} written;
+
+static int remember(written *w, const char *path)
+{
+    char *p = strdup(path);
+    if (!p) {
+        unlink(path);
+        return trouble(path, "out of memory", NULL);
+    }
+    w->path[w->n++] = p;
+    return EXIT_WITHIN;
+}
+
+static void forget(written *w, int remove)
+{
+    for (int i = 0; i < w->n; i++) {
+        if (remove) unlink(w->path[i]);
+        free(w->path[i]);
+    }
+    free(w->path);
+}
+
 static int display_planes(const eaw_display *d, const image *im, const eaw_rect *rg, float *out[3],
                           char *err, size_t errlen)
 {
@@ -481,12 +638,10 @@ static int parse_args(int argc, char **argv, options *o, int *first)
             o->crop_given = 1;
             break;
         case OPT_PEAK:
-            if (!parse_double("--peak", optarg, 0, &o->peak) || o->peak <= 0)
-                return o->peak <= 0 ? usage_error("--peak: '%s' must be above 0", optarg)
-                                    : EXIT_TROUBLE;
+            if (!parse_positive("--peak", optarg, &o->peak)) return EXIT_TROUBLE;
             break;
         case OPT_PPD:
-            if (!parse_double("--ppd", optarg, 1, &o->ppd)) return EXIT_TROUBLE;
+            if (!parse_double("--ppd", optarg, 1, MAX_PPD, &o->ppd)) return EXIT_TROUBLE;
             break;
         case OPT_NO_SSIM:
             o->ssim = 0;
@@ -516,9 +671,7 @@ static int parse_args(int argc, char **argv, options *o, int *first)
             o->diff_image = optarg;
             break;
         case OPT_DIFF_MAX:
-            if (!parse_double("--diff-max", optarg, 0, &o->diff_max) || o->diff_max <= 0)
-                return o->diff_max <= 0 ? usage_error("--diff-max: '%s' must be above 0", optarg)
-                                        : EXIT_TROUBLE;
+            if (!parse_positive("--diff-max", optarg, &o->diff_max)) return EXIT_TROUBLE;
             break;
         case OPT_MONTAGE:
             o->montage = optarg;
@@ -538,11 +691,19 @@ static int parse_args(int argc, char **argv, options *o, int *first)
             return usage_error("unknown option '%s'", argv[optind - 1]);
         }
     }
-    if (o->json && o->csv) return usage_error("--json and --csv: choose one%s", "");
+    if (o->json && o->csv) return usage_error("--json and --csv: choose one");
+    /* A threshold on a metric that is turned off has no value, and n/a fails: the run could
+     * only ever exit 1, so the combination is a usage error. */
+    for (int k = 0; k < o->nfail; k++) {
+        eaw_diff_metric id = o->fail[k].id;
+        if ((id == EAW_DIFF_SSIM && !o->ssim) || (id == EAW_DIFF_FLIP && !o->flip))
+            return usage_error("--fail %s and --no-%s: the metric is not computed, so the "
+                               "threshold could never pass; drop one of them",
+                               EAW_DIFF_METRIC_NAME[id], id == EAW_DIFF_SSIM ? "ssim" : "flip");
+    }
     if (argc - optind < 2)
-        return usage_error(argc - optind == 0 ? "no reference or test image%s"
-                                              : "no test image after the reference%s",
-                           "");
+        return usage_error(argc - optind == 0 ? "no reference or test image"
+                                              : "no test image after the reference");
     *first = optind;
     return EXIT_WITHIN;
 }
@@ -580,7 +741,7 @@ static int check_geometry(const image *ref, const image *t)
 }
 
 static int write_pictures(const options *o, const eaw_display *disp, const image *ref,
-                          const image *t, const eaw_rect *rg, int index, int count)
+                          const image *t, const eaw_rect *rg, int index, int count, written *w)
 {
     char err[1024] = "", path[4096];
     size_t n = (size_t)rg->w * (size_t)rg->h;
@@ -601,6 +762,8 @@ static int write_pictures(const options *o, const eaw_display *disp, const image
         if (eaw_write_error_map(path, map, rg->w, rg->h, vmax, "mean |test - ref| over channels",
                                 err, sizeof err) != EAW_OK)
             rc = trouble(path, err, "check the directory exists and is writable");
+        else
+            rc = remember(w, path);
     }
     if (o->montage && rc == EXIT_WITHIN) {
         float *buf = malloc(sizeof(float) * n * 6);
@@ -624,6 +787,8 @@ static int write_pictures(const options *o, const eaw_display *disp, const image
             if (eaw_write_montage(path, (const float *const *)rp, (const float *const *)tp, map,
                                   rg->w, rg->h, vmax, labels, err, sizeof err) != EAW_OK)
                 rc = trouble(path, err, "check the directory exists and is writable");
+            else
+                rc = remember(w, path);
         }
         free(buf);
     }
@@ -641,6 +806,7 @@ int main(int argc, char **argv)
     const char **tests;
     int ntests;
     if ((rc = collect_tests(argc, argv, first + 1, &tests, &ntests))) return rc;
+    if ((rc = check_pictures(&o, argv[first], tests, ntests))) return rc;
 
     /* The display transform is set up first: a bad --view is trouble before any work. */
     eaw_display *disp = NULL;
@@ -661,8 +827,9 @@ int main(int argc, char **argv)
     ref.path = argv[first];
     image *timg = calloc((size_t)ntests, sizeof *timg);
     eaw_diff_row *rows = calloc((size_t)ntests, sizeof *rows);
+    written pics = {calloc(2 * (size_t)ntests, sizeof(char *)), 0};
     float *dbuf = NULL;
-    if (!timg || !rows) {
+    if (!timg || !rows || !pics.path) {
         rc = trouble(PROG, "out of memory", NULL);
         goto out;
     }
@@ -671,8 +838,9 @@ int main(int argc, char **argv)
     int origin[2] = {rp->data_window[0], rp->data_window[1]};
     eaw_rect rg = {0, 0, rp->width, rp->height};
     if (o.crop_given) {
-        rg = (eaw_rect){o.crop[0] - origin[0], o.crop[1] - origin[1], o.crop[2], o.crop[3]};
-        if (rg.x < 0 || rg.y < 0 || rg.x + rg.w > rp->width || rg.y + rg.h > rp->height) {
+        /* In 64 bits: X - origin and X + W overflow int for X near INT_MAX (that crashed). */
+        long long x = (long long)o.crop[0] - origin[0], y = (long long)o.crop[1] - origin[1];
+        if (x < 0 || y < 0 || x + o.crop[2] > rp->width || y + o.crop[3] > rp->height) {
             char what[300];
             snprintf(what, sizeof what,
                      "--crop %d,%d,%d,%d is not inside the data window (%d,%d)-(%d,%d)", o.crop[0],
@@ -681,6 +849,7 @@ int main(int argc, char **argv)
             rc = trouble(ref.path, what, "give a region inside it");
             goto out;
         }
+        rg = (eaw_rect){(int)x, (int)y, o.crop[2], o.crop[3]};
     }
     if ((o.display_metrics || o.montage) && ref.sel.nchan != 1 && ref.sel.nchan != 3) {
         rc = trouble(ref.path, "a display transform (and so the montage) needs 1 or 3 channels",
@@ -757,7 +926,7 @@ int main(int argc, char **argv)
         }
         for (int k = 0; k < o.nfail; k++) {
             double v = eaw_diff_value(&rows[i].m, o.fail[k].id), th = o.fail[k].value;
-            /* NaN (nothing finite to measure) is never within a eaw_diff_threshold. */
+            /* NaN (nothing finite to measure) is never within a threshold. */
             int bad = isnan(v) || (eaw_diff_higher_better(o.fail[k].id) ? v < th : v > th);
             if (bad) {
                 rows[i].above[rows[i].nabove++] = k;
@@ -769,7 +938,8 @@ int main(int argc, char **argv)
                         eaw_diff_higher_better(o.fail[k].id) ? "below" : "above", th);
             }
         }
-        if ((o.diff_image || o.montage) && (rc = write_pictures(&o, disp, &ref, t, &rg, i, ntests)))
+        if ((o.diff_image || o.montage) &&
+            (rc = write_pictures(&o, disp, &ref, t, &rg, i, ntests, &pics)))
             goto out;
         /* A sequence must not hold every frame: keep the names, close the file. */
         rows[i].nchan = t->sel.nchan;
@@ -808,6 +978,7 @@ int main(int argc, char **argv)
     }
     rc = status;
 out:
+    forget(&pics, rc == EXIT_TROUBLE);
     free(dbuf);
     if (timg)
         for (int i = 0; i < ntests; i++)
