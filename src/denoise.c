@@ -10,6 +10,7 @@
 
 #include "auto.h"
 #include "colorspace.h"
+#include "frames.h"
 #include "imageio.h"
 #include "json.h"
 #include "planes.h"
@@ -43,6 +44,45 @@ static int same_file(const char *a, const char *b)
     struct stat sa, sb;
     if (stat(a, &sa) != 0 || stat(b, &sb) != 0) return 0;
     return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+/* Same file, or the same name once normalised: a file to be written need not exist yet. */
+static int same_path(const char *a, const char *b)
+{
+    if (strcmp(a, b) == 0 || same_file(a, b)) return 1;
+    char na[4096], nb[4096];
+    return eaw_path_normalize(a, na, sizeof na, NULL) &&
+           eaw_path_normalize(b, nb, sizeof nb, NULL) && strcmp(na, nb) == 0;
+}
+
+/* Neither -o nor --preview may replace an input, nor each other: the preview is written first,
+ * so an output of the same name would replace it without a word. */
+static eaw_result check_paths(const eaw_denoise_opts *o, char *err, size_t errlen,
+                              const char **errfile)
+{
+    static const char *const what[2] = {"output", "preview"}, *const opt[2] = {"-o", "--preview"};
+    const char *path[2] = {o->output, o->output ? o->preview : NULL};
+    for (int w = 0; w < 2; w++) {
+        if (!path[w]) continue;
+        *errfile = path[w];
+        if (same_path(o->input, path[w])) {
+            snprintf(err, errlen, "%s would overwrite the input; choose another %s", what[w],
+                     opt[w]);
+            return EAW_ERR_ARG;
+        }
+        for (int k = 1; k < EAW_AOV_COUNT; k++)
+            if (o->aov_file[k] && same_path(o->aov_file[k], path[w])) {
+                snprintf(err, errlen, "%s would overwrite the %s input; choose another %s", what[w],
+                         eaw_aov_kind_name((eaw_aov_kind)k), opt[w]);
+                return EAW_ERR_ARG;
+            }
+    }
+    if (path[1] && same_path(o->output, o->preview)) {
+        snprintf(err, errlen, "preview would overwrite the output; choose another --preview");
+        return EAW_ERR_ARG;
+    }
+    *errfile = o->input;
+    return EAW_OK;
 }
 
 /* The data window of an AOV file must be the colour's, pixel for pixel. */
@@ -215,21 +255,8 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
     memset(st, 0, sizeof *st);
     err[0] = 0;
     *errfile = o->input;
-    if (o->output) {
-        if (strcmp(o->input, o->output) == 0 || same_file(o->input, o->output)) {
-            *errfile = o->output;
-            snprintf(err, errlen, "output would overwrite the input; choose another -o");
-            return EAW_ERR_ARG;
-        }
-        for (int k = 1; k < EAW_AOV_COUNT; k++)
-            if (o->aov_file[k] &&
-                (strcmp(o->aov_file[k], o->output) == 0 || same_file(o->aov_file[k], o->output))) {
-                *errfile = o->output;
-                snprintf(err, errlen, "output would overwrite the %s input; choose another -o",
-                         eaw_aov_kind_name((eaw_aov_kind)k));
-                return EAW_ERR_ARG;
-            }
-    }
+    r = check_paths(o, err, errlen, errfile);
+    if (r != EAW_OK) return r;
     if (o->output && eaw_image_format_of(o->output) == EAW_FMT_UNKNOWN) {
         *errfile = o->output;
         snprintf(err, errlen,

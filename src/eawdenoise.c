@@ -65,8 +65,9 @@ static void usage(FILE *out)
           "\n"
           "Output:\n"
           "  -o, --output FILE        output EXR (written atomically; never the input)\n"
-          "      --compression C      none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab\n"
-          "                           (default zip)\n"
+          "      --compression C      none, rle, zips, zip, piz, pxr24, b44, b44a (default\n"
+          "                           zip); DWAA/DWAB inputs are read, but OpenEXR 3.1 cannot\n"
+          "                           write them\n"
           "      --zip-level N        deflate level 1..9 for zip/zips (default 1)\n"
           "      --half               write the denoised colour as half floats\n"
           "      --only-color         write only the colour (and alpha), not the other passes\n"
@@ -186,6 +187,9 @@ static int parse_size(const char *opt, const char *s, size_t *out)
     *out = (size_t)(v * mul);
     return 1;
 }
+
+/* exr_compression_t values, the order of parse_compression's names. */
+enum { COMP_DWAA = 8, COMP_DWAB = 9 };
 
 static int parse_compression(const char *s, int *out)
 {
@@ -530,8 +534,13 @@ static int parse_args(int argc, char **argv, cli *out)
         case OPT_COMPRESSION:
             if (!parse_compression(optarg, &o.wopts.compression))
                 return usage_error("--compression: unknown compression '%s'%s (known: none, rle, "
-                                   "zips, zip, piz, pxr24, b44, b44a, dwaa, dwab)",
+                                   "zips, zip, piz, pxr24, b44, b44a)",
                                    optarg, "");
+            /* Refused here, not file by file at write time (every frame of a sequence). */
+            if (o.wopts.compression == COMP_DWAA || o.wopts.compression == COMP_DWAB)
+                return usage_error("--compression %s: %s compression cannot be written by "
+                                   "OpenEXRCore 3.1; use zip or piz",
+                                   optarg, o.wopts.compression == COMP_DWAA ? "DWAA" : "DWAB");
             break;
         case OPT_ZIP_LEVEL:
             if (!parse_int("--zip-level", optarg, 1, 9, &o.wopts.zip_level)) return EXIT_USAGE;

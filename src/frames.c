@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 /* Finds the next token at or after s: returns its start and sets *len and *width, or NULL. */
 static const char *find_token(const char *s, size_t *len, int *width)
@@ -115,6 +116,82 @@ void eaw_pattern_free(eaw_pattern *p)
     free(p->prefix);
     free(p->suffix);
     p->prefix = p->suffix = NULL;
+}
+
+/* An absolute form of path with "", "." and ".." components removed by their text alone. */
+static int lexical(const char *path, char *out, size_t outlen)
+{
+    char buf[8192] = "";
+    if (path[0] != '/' && !getcwd(buf, sizeof buf)) return 0;
+    size_t n = strlen(buf);
+    if ((size_t)snprintf(buf + n, sizeof buf - n, "/%s", path) >= sizeof buf - n) return 0;
+    size_t o = 0;
+    for (const char *s = buf; *s;) {
+        while (*s == '/')
+            s++;
+        const char *e = s;
+        while (*e && *e != '/')
+            e++;
+        size_t len = (size_t)(e - s);
+        if (len == 2 && s[0] == '.' && s[1] == '.') {
+            while (o > 0 && out[o - 1] != '/')
+                o--;
+            if (o > 0) o--;
+        } else if (len && !(len == 1 && s[0] == '.')) {
+            if (o + len + 2 > outlen) return 0;
+            out[o++] = '/';
+            memcpy(out + o, s, len);
+            o += len;
+        }
+        s = e;
+    }
+    if (!o) {
+        if (outlen < 2) return 0;
+        out[o++] = '/';
+    }
+    out[o] = 0;
+    return 1;
+}
+
+int eaw_path_normalize(const char *path, char *out, size_t outlen, eaw_path_cache *cache)
+{
+    const char *slash = strrchr(path, '/');
+    const char *base = slash ? slash + 1 : path;
+    char dir[4096], rbuf[4096];
+    size_t dl = slash ? (size_t)(slash - path) : 0;
+    if (dl >= sizeof dir) return 0;
+    if (!slash)
+        strcpy(dir, ".");
+    else if (!dl)
+        strcpy(dir, "/");
+    else {
+        memcpy(dir, path, dl);
+        dir[dl] = 0;
+    }
+    const char *real = rbuf;
+    if (cache && cache->valid && strcmp(cache->dir, dir) == 0) {
+        real = cache->real;
+    } else {
+        char *rp = realpath(dir, NULL);
+        int fits = rp ? (size_t)snprintf(rbuf, sizeof rbuf, "%s", rp) < sizeof rbuf
+                      : lexical(dir, rbuf, sizeof rbuf);
+        free(rp);
+        if (!fits) return 0;
+        if (cache) {
+            memcpy(cache->dir, dir, strlen(dir) + 1);
+            memcpy(cache->real, rbuf, strlen(rbuf) + 1);
+            cache->valid = 1;
+        }
+    }
+    const char *sep = real[strlen(real) - 1] == '/' ? "" : "/";
+    if ((size_t)snprintf(out, outlen, "%s%s%s", real, sep, base) >= outlen) return 0;
+    /* "dir/.." names a directory, not a file to write: its text is resolved too. */
+    if (strcmp(base, ".") == 0 || strcmp(base, "..") == 0) {
+        char tmp[8192];
+        if ((size_t)snprintf(tmp, sizeof tmp, "%s", out) >= sizeof tmp) return 0;
+        return lexical(tmp, out, outlen);
+    }
+    return 1;
 }
 
 void eaw_frames_free(eaw_frames *f)

@@ -34,6 +34,20 @@ int eaw_pattern_match(const eaw_pattern *p, const char *path, int *frame);
 
 void eaw_pattern_free(eaw_pattern *p);
 
+/* The last directory eaw_path_normalize resolved: the files of a sequence mostly share one. */
+typedef struct eaw_path_cache {
+    char dir[4096], real[4096];
+    int valid;
+} eaw_path_cache;
+
+/* path made comparable with another, for the checks that an output never replaces an input: its
+ * directory resolved by realpath (symbolic links, "..", "." and doubled slashes gone), then the
+ * last component as written, so that a file that does not exist yet compares too. A directory
+ * that does not exist is cleaned up lexically from the working directory instead. Also works on
+ * a pattern's prefix ("seq/../seq/f_" gives "/abs/seq/f_"). cache may be NULL. Returns 0 if out
+ * is too short. */
+int eaw_path_normalize(const char *path, char *out, size_t outlen, eaw_path_cache *cache);
+
 /* A set of frames, ascending, no duplicates. */
 typedef struct eaw_frames {
     int *v;

@@ -5,6 +5,7 @@
 #include <limits.h>
 #include <pthread.h>
 #include <signal.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -13,6 +14,7 @@
 
 #include "frames.h"
 #include "json.h"
+#include "preview_out.h"
 #include "tmpfiles.h"
 
 #define PROG "eawdenoise"
@@ -445,6 +447,247 @@ static void prepare_dirs(run *r)
     free(dirs);
 }
 
+/* Collisions, found before any frame runs: no frame's output or preview may replace an input
+ * of any frame (colour or AOV file), nor a preview another frame's output. Files are compared by
+ * normalised name (eaw_path_normalize; a file to be written need not exist) and, for files that
+ * exist, by device and inode, each through a sorted array: thousands of frames stay fast. */
+/* Kinds of file: the colour input, the AOV file of kind 1 .. EAW_AOV_COUNT - 1, the writes. */
+enum { K_INPUT = 0, K_OUTPUT = EAW_AOV_COUNT, K_PREVIEW, K_COUNT };
+
+typedef struct fkey {
+    uint64_t a, b; /* (name hash, 0) or (st_dev, st_ino) */
+    int frame, kind;
+} fkey;
+
+typedef struct keyset {
+    fkey *v;
+    size_t n, cap;
+} keyset;
+
+static int key_add(keyset *s, uint64_t a, uint64_t b, int frame, int kind)
+{
+    if (s->n == s->cap) {
+        size_t nc = s->cap ? 2 * s->cap : 256;
+        fkey *nv = realloc(s->v, nc * sizeof *nv);
+        if (!nv) return 0;
+        s->v = nv;
+        s->cap = nc;
+    }
+    s->v[s->n++] = (fkey){a, b, frame, kind};
+    return 1;
+}
+
+static int cmp_key(const void *x, const void *y)
+{
+    const fkey *p = x, *q = y;
+    if (p->a != q->a) return p->a < q->a ? -1 : 1;
+    return (p->b > q->b) - (p->b < q->b);
+}
+
+/* The first of the keys equal to (a, b), or NULL. */
+static const fkey *key_find(const keyset *s, uint64_t a, uint64_t b)
+{
+    size_t lo = 0, hi = s->n;
+    fkey k = {a, b, 0, 0};
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (cmp_key(&s->v[mid], &k) < 0)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < s->n && cmp_key(&s->v[lo], &k) == 0 ? &s->v[lo] : NULL;
+}
+
+static uint64_t hash_str(const char *s)
+{
+    uint64_t h = 14695981039346656037ull; /* FNV-1a */
+    for (; *s; s++)
+        h = (h ^ (unsigned char)*s) * 1099511628211ull;
+    return h;
+}
+
+/* The path of one frame's file of a kind; 0 if there is none or it is too long. */
+static int kind_path(const run *r, int frame, int kind, char *out)
+{
+    const eaw_pattern *p = kind == K_INPUT     ? &r->in
+                           : kind == K_OUTPUT  ? &r->out
+                           : kind == K_PREVIEW ? &r->preview
+                           : r->aov_pat[kind]  ? &r->aov[kind]
+                                               : NULL;
+    if (kind == K_PREVIEW && !r->o->frame.preview) return 0;
+    if (kind > K_INPUT && kind < K_OUTPUT && !r->o->frame.aov_file[kind]) return 0;
+    int n = p ? eaw_pattern_format(p, frame, out, PATHLEN)
+              : snprintf(out, PATHLEN, "%s", r->o->frame.aov_file[kind]);
+    return n >= 0 && n < PATHLEN;
+}
+
+static const char *kind_name(int kind)
+{
+    return kind < K_OUTPUT ? "input" : kind == K_OUTPUT ? "output" : "preview";
+}
+
+static eaw_result collision(const run *r, int frame, int kind, const char *path, const fkey *hit,
+                            char *err, size_t errlen)
+{
+    char hpath[PATHLEN], whose[128];
+    if (!kind_path(r, hit->frame, hit->kind, hpath)) hpath[0] = 0;
+    int aov = hit->kind > K_INPUT && hit->kind < K_OUTPUT;
+    const char *aname = aov ? eaw_aov_kind_name((eaw_aov_kind)hit->kind) : "";
+    if (aov && !r->aov_pat[hit->kind])
+        snprintf(whose, sizeof whose, "every frame's %s input", aname);
+    else
+        snprintf(whose, sizeof whose, "frame %d's %s%s%s", hit->frame, aname, aov ? " " : "",
+                 kind_name(hit->kind));
+    snprintf(err, errlen, "frame %d's %s '%s' would overwrite %s '%s'; choose another %s", frame,
+             kind_name(kind), path, whose, hpath, kind == K_OUTPUT ? "-o" : "--preview");
+    return EAW_ERR_ARG;
+}
+
+/* What a file written as kind must not replace: any input; for a preview, an output too. */
+static int may_not_replace(int kind, int k)
+{
+    return k < K_OUTPUT || (kind == K_PREVIEW && k == K_OUTPUT);
+}
+
+/* Scratch of check_collisions, too big for the stack. */
+typedef struct checks {
+    eaw_path_cache cache[K_COUNT];  /* one per kind: their directories differ */
+    char prefix[K_OUTPUT][PATHLEN]; /* the input patterns' prefixes, normalised */
+    eaw_pattern pat[K_OUTPUT];      /* those patterns; prefix NULL = not checked */
+} checks;
+
+/* An existing file that is a frame of an input pattern, though of a frame outside --frames: it
+ * is a file of the input sequence all the same. Returns its kind and sets *frame, or -1. */
+static int input_frame(const run *r, checks *c, const char *norm, int *frame)
+{
+    for (int k = K_INPUT; k < K_OUTPUT; k++) {
+        const eaw_pattern *p = k == K_INPUT ? &r->in : r->aov_pat[k] ? &r->aov[k] : NULL;
+        /* A token in a directory name is normalised away with it: such patterns are left out. */
+        if (!p || strchr(p->suffix, '/')) continue;
+        if (!c->pat[k].prefix) {
+            if (!eaw_path_normalize(p->prefix, c->prefix[k], PATHLEN, NULL)) continue;
+            c->pat[k] = (eaw_pattern){c->prefix[k], p->suffix, p->width};
+        }
+        if (eaw_pattern_match(&c->pat[k], norm, frame)) return k;
+    }
+    return -1;
+}
+
+static eaw_result check_collisions(const run *r, char *err, size_t errlen)
+{
+    eaw_result e = EAW_OK;
+    keyset names = {0}, inodes = {0};
+    checks *c = calloc(1, sizeof *c);
+    eaw_path_cache *cache = c ? c->cache : NULL;
+    char path[PATHLEN], norm[PATHLEN], hpath[PATHLEN], hnorm[PATHLEN];
+    struct stat sb;
+    if (!c) goto nomem;
+    /* The files not to replace: every frame's inputs, and its output when there are previews. */
+    for (size_t i = 0; i < r->frames.n; i++)
+        for (int k = K_INPUT; k < K_PREVIEW; k++) {
+            int f = r->frames.v[i];
+            if (k == K_OUTPUT && !r->o->frame.preview) continue;
+            if (k > K_INPUT && k < K_OUTPUT && !r->aov_pat[k] && i) continue; /* one file */
+            if (!kind_path(r, f, k, path)) continue;
+            if (eaw_path_normalize(path, norm, sizeof norm, &cache[k]) &&
+                !key_add(&names, hash_str(norm), 0, f, k))
+                goto nomem;
+            if (stat(path, &sb) == 0 &&
+                !key_add(&inodes, (uint64_t)sb.st_dev, (uint64_t)sb.st_ino, f, k))
+                goto nomem;
+        }
+    if (names.n) qsort(names.v, names.n, sizeof *names.v, cmp_key);
+    if (inodes.n) qsort(inodes.v, inodes.n, sizeof *inodes.v, cmp_key);
+    /* The files to write: every frame's output and preview, in frame order. */
+    for (size_t i = 0; i < r->frames.n; i++)
+        for (int kind = K_OUTPUT; kind <= K_PREVIEW; kind++) {
+            int f = r->frames.v[i];
+            if (!kind_path(r, f, kind, path)) continue;
+            if (eaw_path_normalize(path, norm, sizeof norm, &cache[kind])) {
+                uint64_t h = hash_str(norm);
+                for (const fkey *q = key_find(&names, h, 0);
+                     q && q < names.v + names.n && q->a == h; q++) {
+                    if (!may_not_replace(kind, q->kind)) continue;
+                    /* The hash says maybe; the names say yes. */
+                    if (kind_path(r, q->frame, q->kind, hpath) &&
+                        eaw_path_normalize(hpath, hnorm, sizeof hnorm, NULL) &&
+                        strcmp(hnorm, norm) == 0) {
+                        e = collision(r, f, kind, path, q, err, errlen);
+                        goto out;
+                    }
+                }
+            }
+            if (stat(path, &sb) == 0) {
+                uint64_t d = (uint64_t)sb.st_dev, ino = (uint64_t)sb.st_ino;
+                for (const fkey *q = key_find(&inodes, d, ino);
+                     q && q < inodes.v + inodes.n && q->a == d && q->b == ino; q++)
+                    if (may_not_replace(kind, q->kind)) {
+                        e = collision(r, f, kind, path, q, err, errlen);
+                        goto out;
+                    }
+                fkey q = {0, 0, 0, 0};
+                if (eaw_path_normalize(path, norm, sizeof norm, &cache[kind]) &&
+                    (q.kind = input_frame(r, c, norm, &q.frame)) >= 0) {
+                    e = collision(r, f, kind, path, &q, err, errlen);
+                    goto out;
+                }
+            }
+        }
+    goto out;
+nomem:
+    snprintf(err, errlen, "out of memory");
+    e = EAW_ERR_NOMEM;
+out:
+    free(names.v);
+    free(inodes.v);
+    free(c);
+    return e;
+}
+
+/* Pattern a names the same files as pattern b once their directories are resolved. */
+static int same_pattern(const eaw_pattern *a, const eaw_pattern *b)
+{
+    if (strcmp(a->suffix, b->suffix) != 0) return 0;
+    if (strcmp(a->prefix, b->prefix) == 0) return 1;
+    char na[PATHLEN], nb[PATHLEN];
+    return eaw_path_normalize(a->prefix, na, sizeof na, NULL) &&
+           eaw_path_normalize(b->prefix, nb, sizeof nb, NULL) && strcmp(na, nb) == 0;
+}
+
+/* -o and --preview patterns that are the input's or an AOV file's: usage errors, said at once
+ * in the terms the user wrote (check_collisions would find them frame by frame). */
+static eaw_result check_patterns(const run *r, char *err, size_t errlen)
+{
+    const eaw_denoise_opts *o = &r->o->frame;
+    const eaw_pattern *w[2] = {&r->out, o->preview ? &r->preview : NULL};
+    const char *wname[2] = {o->output, o->preview};
+    static const char *const what[2] = {"output", "preview"}, *const opt[2] = {"-o", "--preview"};
+    for (int i = 0; i < 2; i++) {
+        if (!w[i]) continue;
+        if (same_pattern(w[i], &r->in)) {
+            snprintf(err, errlen, "%s '%s' would overwrite the input '%s'; choose another %s",
+                     what[i], wname[i], o->input, opt[i]);
+            return EAW_ERR_ARG;
+        }
+        for (int k = 1; k < EAW_AOV_COUNT; k++)
+            if (r->aov_pat[k] && same_pattern(w[i], &r->aov[k])) {
+                snprintf(err, errlen,
+                         "%s '%s' would overwrite the %s input '%s'; choose another %s", what[i],
+                         wname[i], eaw_aov_kind_name((eaw_aov_kind)k), o->aov_file[k], opt[i]);
+                return EAW_ERR_ARG;
+            }
+    }
+    if (w[1] && same_pattern(w[1], w[0])) {
+        snprintf(err, errlen,
+                 "preview '%s' would overwrite the output '%s'; choose another "
+                 "--preview",
+                 o->preview, o->output);
+        return EAW_ERR_ARG;
+    }
+    return EAW_OK;
+}
+
 static eaw_result setup(run *r, char *err, size_t errlen)
 {
     const eaw_seq_opts *o = r->o;
@@ -467,11 +710,6 @@ static eaw_result setup(run *r, char *err, size_t errlen)
     }
     e = eaw_pattern_parse(o->frame.output, &r->out, err, errlen);
     if (e != EAW_OK) return e;
-    if (strcmp(r->in.prefix, r->out.prefix) == 0 && strcmp(r->in.suffix, r->out.suffix) == 0) {
-        snprintf(err, errlen, "output '%s' would overwrite the input '%s'; choose another -o",
-                 o->frame.output, o->frame.input);
-        return EAW_ERR_ARG;
-    }
     for (int k = 1; k < EAW_AOV_COUNT; k++) {
         if (!o->frame.aov_file[k] || !eaw_pattern_has_token(o->frame.aov_file[k])) continue;
         e = eaw_pattern_parse(o->frame.aov_file[k], &r->aov[k], err, errlen);
@@ -489,6 +727,19 @@ static eaw_result setup(run *r, char *err, size_t errlen)
         e = eaw_pattern_parse(o->frame.preview, &r->preview, err, errlen);
         if (e != EAW_OK) return e;
     }
+    e = check_patterns(r, err, errlen);
+    if (e != EAW_OK) return e;
+    if (o->frame.preview) {
+        /* Its name and display, once: every frame would fail the same way. */
+        const eaw_denoise_opts *f = &o->frame;
+        eaw_preview_opts po = {f->preview, f->ocio, f->display, f->view, f->preview_compare};
+        char why[1024];
+        e = eaw_preview_check(&po, why, sizeof why);
+        if (e != EAW_OK) {
+            snprintf(err, errlen, "%s: %s", f->preview, why);
+            return e;
+        }
+    }
     if (o->frames) {
         e = eaw_frames_parse(o->frames, &r->frames, err, errlen);
         if (e != EAW_OK) return e;
@@ -500,6 +751,9 @@ static eaw_result setup(run *r, char *err, size_t errlen)
             return e == EAW_ERR_ARG ? EAW_ERR_IO : e; /* nothing to do is not a usage error */
         }
     }
+    /* Over every frame, not only this shard's: all shards of a job refuse alike. */
+    e = check_collisions(r, err, errlen);
+    if (e != EAW_OK) return e;
     int k = o->shard_k, n = o->shard_n;
     if (o->shard_auto) {
         int found;
