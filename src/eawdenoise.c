@@ -663,7 +663,8 @@ static int parse_args(int argc, char **argv, cli *out)
         return usage_error("--pass-sigma needs --passes%s%s", "", "");
     if (o.preview_compare && !o.preview)
         return usage_error("--preview-compare needs --preview FILE.png%s%s", "", "");
-    if (output && !eaw_pattern_has_token(output) && eaw_image_format_of(output) == EAW_FMT_UNKNOWN)
+    /* A pattern's extension is its files' (a sequence would fail every frame on it). */
+    if (output && eaw_image_format_of(output) == EAW_FMT_UNKNOWN)
         return usage_error("'%s': unknown output format; name it .exr, .pfm, .hdr, .tif, .tiff "
                            "or .png%s",
                            output, "");

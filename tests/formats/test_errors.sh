@@ -37,6 +37,13 @@ expect_exit 2 "$EAWDENOISE" s_c.pfm -o o.xyz &&
 expect_exit 2 "$EAWDENOISE" s_c.pfm -o noextension &&
     expect_msg "eawdenoise: 'noextension': unknown output format"
 nothing o.xyz
+# A sequence's output pattern is checked the same way, before any frame runs.
+cp s_c.pfm f_0001.pfm && cp s_c.pfm f_0002.pfm
+expect_exit 2 "$EAWDENOISE" f_####.pfm -o 'o_####.xyz' &&
+    expect_msg "eawdenoise: 'o_####.xyz': unknown output format; name it .exr, .pfm, .hdr, .tif, .tiff or .png; see 'eawdenoise --help'"
+ls o_* >/dev/null 2>&1 && fail "a frame of o_####.xyz was written"
+expect_exit 0 "$EAWDENOISE" f_####.pfm -o 'o_####.pfm' && [ -s o_0001.pfm ] && [ -s o_0002.pfm ] &&
+    ok "a sequence with a known output format runs"
 # PFM memory limit: 48*32*3 floats = 18432 bytes.
 expect_exit 1 "$EAWDENOISE" s_c.pfm --max-memory 1K -o o.exr &&
     expect_msg "eawdenoise: s_c.pfm: the image needs more memory than --max-memory allows"
