@@ -606,7 +606,8 @@ void eaw_denoise_json(FILE *out, const eaw_denoise_opts *o, const eaw_denoise_st
     fputs(", \"sigma_position\": ", out);
     eaw_json_num(out, st->report.sigma_position);
     fprintf(out, ", \"isa\": \"%s\", \"threads\": %d, \"color_distance\": \"%s\"}",
-            eaw_isa_name(st->report.isa_used), p->threads,
+            eaw_isa_name(st->report.isa_used),
+            st->report.threads_used > 0 ? st->report.threads_used : p->threads,
             p->color_distance == EAW_COLOR_DISTANCE_LOG ? "log" : "linear");
     fprintf(out, ", \"levels_run\": %d, \"nonfinite_in\": %lld", st->report.levels_run,
             st->report.nonfinite_in);

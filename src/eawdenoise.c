@@ -45,7 +45,8 @@ static void usage(FILE *out)
           "      --auto-sigma-normal S  auto: normal sigma (default 0.5)\n"
           "      --position-scale K   auto: position sigma in pixel footprints x step (default 4)\n"
           "      --variance-estimator moments|mad  auto, without a variance AOV (default moments)\n"
-          "      --no-skip            auto: filter every pixel (no noise-free/tile/term skips)\n"
+          "      --no-skip            auto, --passes: filter every pixel and pass (no\n"
+          "                           noise-free/tile/term/empty-pass skips)\n"
           "      --force-albedo       auto: demodulate even by an albedo that does not explain\n"
           "                           the colour (by default it is then not used; a warning)\n"
           "      --isa NAME           auto, reference, scalar, avx2, avx512 (default auto)\n"
@@ -394,6 +395,7 @@ static int parse_args(int argc, char **argv, cli *out)
     int verbose = 0, quiet = 0, json = 0, list = 0, pass_sigma_given = 0, mode_given = 0;
     /* The first option given that belongs to one mode only, to refuse it in the other. */
     const char *literal_opt = NULL, *auto_opt = NULL;
+    int no_skip_given = 0;
     const char *output = NULL, *oidn_input = NULL; /* --hdr/--ldr FILE */
     memset(out, 0, sizeof *out);
     out->shard_n = 1;
@@ -443,6 +445,7 @@ static int parse_args(int argc, char **argv, cli *out)
             break;
         case OPT_NO_SKIP:
             o.params.no_skip = 1;
+            no_skip_given = 1;
             break;
         case OPT_FORCE_ALBEDO:
             if (!auto_opt) auto_opt = "--force-albedo";
@@ -659,6 +662,11 @@ static int parse_args(int argc, char **argv, cli *out)
     if (auto_opt && o.params.mode != EAW_MODE_AUTO)
         return usage_error("%s is an auto-mode option: it does nothing with --mode literal%s",
                            auto_opt, "");
+    /* Auto mode's skips and --passes' empty-pass skip: literal mode alone has none to turn off. */
+    if (no_skip_given && o.params.mode != EAW_MODE_AUTO && !o.passes)
+        return usage_error("--no-skip does nothing with --mode literal (it turns off auto mode's "
+                           "skips, and with --passes the skip of empty passes)%s%s",
+                           "", "");
     if (pass_sigma_given && !o.passes)
         return usage_error("--pass-sigma needs --passes%s%s", "", "");
     if (o.preview_compare && !o.preview)

@@ -19,7 +19,12 @@ assert a["variance"] == "aov", a
 assert a["position_footprint"] > 0, a
 assert a["skipped"]["background_pixels"] > 0, a
 assert j["levels_run"] == 5, j
+# The thread count the filter ran with: 64x64 is under EAW_PIXELS_PER_THREAD, so one (not 0).
+assert j["params"]["threads"] == 1, j["params"]
 PY
+expect_exit 0 "$EAWDENOISE" in.exr -o j3.exr --mode auto -j 3 --json &&
+    printf '%s\n' "$OUT" | $PY -c 'import json,sys; t=json.load(sys.stdin)["params"]["threads"]; assert t == 3, t' &&
+    ok "json threads: an explicit -j 3 is reported" || fail "json threads with -j 3"
 # Denoised: relMSE at most 0.35x the input's (measured 0.19x on this 64x64 box at 4 spp).
 expect_exit 0 "$EAWDENOISE" box.exr -o boxauto.exr --mode auto || fail "auto on box"
 in_rel=$("$EAWDIFF" --json --no-ssim --no-flip boxref.exr box.exr | $PY -c 'import json,sys; print(json.load(sys.stdin)["tests"][0]["relmse"])' 2>/dev/null) || fail "eawdiff input"
@@ -38,6 +43,11 @@ for c in "RGB":
 PY
 expect_exit 0 "$EAWDENOISE" in.exr -o lauto.exr --mode auto --levels auto --json && ok "levels auto"
 printf '%s\n' "$OUT" | $PY -c 'import json,sys; j=json.load(sys.stdin); assert 1 <= j["levels_run"] <= 8 and j["auto"]["levels_auto"], j' || fail "levels auto json"
+# --no-skip turns off auto mode's skips and --passes' empty-pass skip; literal mode alone has none.
+expect_exit 2 "$EAWDENOISE" box.exr -o ns.exr --mode literal --no-skip &&
+    expect_msg "eawdenoise: --no-skip does nothing with --mode literal (it turns off auto mode's skips, and with --passes the skip of empty passes); see 'eawdenoise --help'"
+[ ! -e ns.exr ] || fail "a refused --no-skip run wrote its output"
+expect_exit 0 "$EAWDENOISE" box.exr -o ns.exr --mode literal --no-skip --passes && ok "--no-skip with --passes in literal mode"
 expect_exit 2 "$EAWDENOISE" in.exr -o x.exr --mode bogus && expect_msg "known: literal, auto"
 expect_exit 2 "$EAWDENOISE" in.exr -o x.exr --mode auto --variance-estimator foo && expect_msg "moments"
 finish
