@@ -3,6 +3,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -79,10 +80,18 @@ eaw_result eaw_pfm_read(const char *path, size_t max_bytes, int *width, int *hei
         set_err(err, errlen, "PFM header: bad width or height%s", "");
         goto done;
     }
-    char *end;
-    double scale = header_token(f, ss, sizeof ss) ? strtod(ss, &end) : 0;
-    if (scale == 0 || *end) {
-        set_err(err, errlen, "PFM header: the scale '%s' is not a non-zero number", ss);
+    char *end = NULL;
+    const int have = header_token(f, ss, sizeof ss);
+    ss[sizeof ss - 1] = 0; /* a token too long for ss is left unterminated */
+    double scale = have ? strtod(ss, &end) : 0;
+    if (!have || *end || scale == 0 || !isfinite(scale)) {
+        /* Without a scale line the token is raster bytes: shown only as far as printable. */
+        char shown[24];
+        size_t k = 0;
+        for (; ss[k] && k < 20; k++)
+            shown[k] = ss[k] > 0x20 && ss[k] < 0x7f ? ss[k] : '?';
+        snprintf(shown + k, sizeof shown - k, "%s", ss[k] ? "..." : "");
+        set_err(err, errlen, "PFM header: the scale '%s' is not a finite non-zero number", shown);
         goto done;
     }
     size_t n = (size_t)w * (size_t)h, total = n * (size_t)c;

@@ -6,6 +6,9 @@ head -c 100 s_c.pfm > trunc.pfm
 printf 'PF\n48 x\n-1.0\n' > badsize.pfm
 printf 'PF\n4 4\n0\n' > badscale.pfm
 printf 'PX\n4 4\n-1.0\n' > notpfm.pfm
+printf 'PF\n4 4\nnan\n' > nanscale.pfm
+printf 'PF\n4 4\n-inf\n' > infscale.pfm
+printf 'PF\n4 4\n\001\002\003\004\005\006\007\010\016\017\020\021\022ABCDEFGHIJKL\n' > noscale.pfm
 printf 'some bytes' > img.xyz
 
 nothing() { # no output file and no temporary left
@@ -19,7 +22,15 @@ nothing o.exr
 expect_exit 1 "$EAWDENOISE" badsize.pfm -o o.exr &&
     expect_msg "eawdenoise: badsize.pfm: PFM header: bad width or height"
 expect_exit 1 "$EAWDENOISE" badscale.pfm -o o.exr &&
-    expect_msg "eawdenoise: badscale.pfm: PFM header: the scale '0' is not a non-zero number"
+    expect_msg "eawdenoise: badscale.pfm: PFM header: the scale '0' is not a finite non-zero number"
+expect_exit 1 "$EAWDENOISE" nanscale.pfm -o o.exr &&
+    expect_msg "eawdenoise: nanscale.pfm: PFM header: the scale 'nan' is not a finite non-zero number"
+expect_exit 1 "$EAWDENOISE" infscale.pfm -o o.exr &&
+    expect_msg "eawdenoise: infscale.pfm: PFM header: the scale '-inf' is not a finite non-zero number"
+# No scale line: the raster's bytes are not echoed (only printable ones, at most 20).
+expect_exit 1 "$EAWDENOISE" noscale.pfm -o o.exr &&
+    expect_msg "eawdenoise: noscale.pfm: PFM header: the scale '?????????????ABCDEFG...' is not a finite non-zero number"
+nothing o.exr
 expect_exit 1 "$EAWDENOISE" notpfm.pfm -o o.exr &&
     expect_msg "eawdenoise: notpfm.pfm: not a PFM file (it does not start with PF or Pf)"
 expect_exit 1 "$EAWDENOISE" s_c.pfm --normal-file trunc.pfm -o o.exr &&
