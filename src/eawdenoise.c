@@ -190,7 +190,7 @@ static int parse_size(const char *opt, const char *s, size_t *out)
 }
 
 /* exr_compression_t values, the order of parse_compression's names. */
-enum { COMP_DWAA = 8, COMP_DWAB = 9 };
+enum { COMP_ZIPS = 2, COMP_ZIP = 3, COMP_DWAA = 8, COMP_DWAB = 9 };
 
 static int parse_compression(const char *s, int *out)
 {
@@ -395,7 +395,7 @@ static int parse_args(int argc, char **argv, cli *out)
     int verbose = 0, quiet = 0, json = 0, list = 0, pass_sigma_given = 0, mode_given = 0;
     /* The first option given that belongs to one mode only, to refuse it in the other. */
     const char *literal_opt = NULL, *auto_opt = NULL;
-    int no_skip_given = 0;
+    int no_skip_given = 0, zip_level_given = 0;
     const char *output = NULL, *oidn_input = NULL; /* --hdr/--ldr FILE */
     memset(out, 0, sizeof *out);
     out->shard_n = 1;
@@ -547,6 +547,7 @@ static int parse_args(int argc, char **argv, cli *out)
             break;
         case OPT_ZIP_LEVEL:
             if (!parse_int("--zip-level", optarg, 1, 9, &o.wopts.zip_level)) return EXIT_USAGE;
+            zip_level_given = 1;
             break;
         case OPT_HALF:
             o.half = 1;
@@ -667,6 +668,17 @@ static int parse_args(int argc, char **argv, cli *out)
         return usage_error("--no-skip does nothing with --mode literal (it turns off auto mode's "
                            "skips, and with --passes the skip of empty passes)%s%s",
                            "", "");
+    /* Options that would do nothing: said, not ignored (as for the modes' options). */
+    if (zip_level_given && o.wopts.compression != COMP_ZIP && o.wopts.compression != COMP_ZIPS)
+        return usage_error("--zip-level applies to zip and zips compression only; drop it or add "
+                           "--compression zip%s%s",
+                           "", "");
+    if ((o.display || o.view) && !o.preview)
+        return usage_error("%s sets the preview's display transform: it needs --preview "
+                           "FILE.png%s",
+                           o.display ? "--display" : "--view", "");
+    if (list && json)
+        return usage_error("--list prints the channel mapping as text; drop --json%s%s", "", "");
     if (pass_sigma_given && !o.passes)
         return usage_error("--pass-sigma needs --passes%s%s", "", "");
     if (o.preview_compare && !o.preview)

@@ -86,6 +86,19 @@ expect_exit 1 "$EAWDENOISE" generic.exr -o out.exr --max-memory 1K &&
     expect_msg "eawdenoise: generic.exr: " && expect_msg "max-memory"
 no_output out.exr
 
+# Options that would do nothing are usage errors, not silently ignored.
+expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --zip-level 5 --compression piz &&
+    expect_msg "eawdenoise: --zip-level applies to zip and zips compression only; drop it or add --compression zip; see 'eawdenoise --help'"
+expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --display sRGB &&
+    expect_msg "eawdenoise: --display sets the preview's display transform: it needs --preview FILE.png; see 'eawdenoise --help'"
+expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --view Filmic &&
+    expect_msg "eawdenoise: --view sets the preview's display transform: it needs --preview FILE.png"
+expect_exit 2 "$EAWDENOISE" --list generic.exr --json &&
+    expect_msg "eawdenoise: --list prints the channel mapping as text; drop --json; see 'eawdenoise --help'"
+no_output out.exr
+expect_exit 0 "$EAWDENOISE" generic.exr -o zips.exr --zip-level 5 --compression zips -q &&
+    ok "--zip-level with zips"
+
 [ "$(cat $INPUTS | md5sum)" = "$sum0" ] || fail "an input file changed"
 
 # --help and --version go to stdout with exit 0.
