@@ -221,6 +221,12 @@ static eaw_result load_emission(eaw_denoise_job *j, eaw_exr *in, int part, const
 
 void eaw_denoise_warn(FILE *out, const eaw_denoise_opts *o, const eaw_denoise_stats *st)
 {
+    /* A --pass-sigma for a pass the file lacks did nothing: said, as the options that would do
+     * nothing everywhere are (there a usage error; here it depends on the file). */
+    for (int k = 0; o->passes && st->passes.enabled && k < EAW_LIGHT_COUNT; k++)
+        if (o->pass_sigma[k] > 0 && st->passes.pass[k].status == EAW_PASS_ABSENT)
+            fprintf(out, "eawdenoise: warning: %s: --pass-sigma %s: the file has no %s pass\n",
+                    o->input, eaw_light_name(k), eaw_light_name(k));
     if (o->params.mode != EAW_MODE_AUTO || !st->report.albedo_rejected) return;
     const char *f = st->map_file[EAW_AOV_ALBEDO] ? st->map_file[EAW_AOV_ALBEDO] : o->input;
     fprintf(

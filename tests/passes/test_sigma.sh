@@ -38,4 +38,10 @@ import json, sys
 p = {x["name"]: x for x in json.load(sys.stdin)["passes"]["light"]}
 assert abs(p["DiffInd"]["sigma"] - 1e-4) < 1e-9 and p["GlossDir"]["sigma"] == 3, p
 ' && ok "long names and lists" || fail "long-name json $OUT"
+# A sigma for a pass the file lacks did nothing: a warning says so (not with -q).
+expect_exit 0 "$EAWDENOISE" "$IN" -o v.exr --passes --pass-sigma VolumeDir=2,DiffDir=2 &&
+    expect_msg "eawdenoise: warning: $IN: --pass-sigma VolumeDir: the file has no VolumeDir pass" &&
+    case $OUT in *DiffDir*) fail "warned about DiffDir, which is present: $OUT" ;; *) ok "absent pass's sigma: warning" ;; esac
+expect_exit 0 "$EAWDENOISE" "$IN" -o v.exr --passes --pass-sigma VolumeDir=2 -q &&
+    { [ -z "$OUT" ] && ok "-q: no warning" || fail "-q printed: $OUT"; }
 finish
