@@ -13,6 +13,7 @@
 #include "denoise.h"
 #include "frames.h"
 #include "imageio.h"
+#include "json.h"
 #include "sequence.h"
 #include "tmpfiles.h"
 
@@ -768,7 +769,20 @@ int main(int argc, char **argv)
     const char *errfile = o.input;
     eaw_result r = eaw_denoise_file(&o, &st, err, sizeof err, &errfile);
     if (r != EAW_OK) {
-        fprintf(stderr, PROG ": %s: %s\n", errfile, err[0] ? err : eaw_result_string(r));
+        const char *msg = err[0] ? err : eaw_result_string(r);
+        fprintf(stderr, PROG ": %s: %s\n", errfile, msg);
+        /* A script reading --json gets an object either way (as a sequence's failed frame). */
+        if (json && !list && r != EAW_ERR_ARG) {
+            fputs("{\"status\": \"failed\", \"input\": ", stdout);
+            eaw_json_str(stdout, o.input);
+            fputs(", \"output\": ", stdout);
+            eaw_json_str(stdout, o.output);
+            fputs(", \"file\": ", stdout);
+            eaw_json_str(stdout, errfile);
+            fputs(", \"error\": ", stdout);
+            eaw_json_str(stdout, msg);
+            fputs("}\n", stdout);
+        }
         return r == EAW_ERR_ARG ? EXIT_USAGE : EXIT_FAILED;
     }
     if (list) return EXIT_OK;

@@ -86,6 +86,17 @@ expect_exit 1 "$EAWDENOISE" generic.exr -o out.exr --max-memory 1K &&
     expect_msg "eawdenoise: generic.exr: " && expect_msg "max-memory"
 no_output out.exr
 
+# With --json a failed run still prints one object on stdout (the error on stderr as ever).
+js=$("$EAWDENOISE" nosuch.exr -o out.exr --json 2>/dev/null)
+[ $? -eq 1 ] || fail "--json failure: exit status"
+printf '%s\n' "$js" | $PY -c '
+import json, sys
+j = json.load(sys.stdin)
+assert j == {"status": "failed", "input": "nosuch.exr", "output": "out.exr", "file": "nosuch.exr",
+             "error": "cannot open: No such file or directory"}, j
+' && ok "--json failure object" || fail "--json failure object: $js"
+no_output out.exr
+
 # Options that would do nothing are usage errors, not silently ignored.
 expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --zip-level 5 --compression piz &&
     expect_msg "eawdenoise: --zip-level applies to zip and zips compression only; drop it or add --compression zip; see 'eawdenoise --help'"
