@@ -740,6 +740,13 @@ static int check_geometry(const image *ref, const image *t)
     return EXIT_WITHIN;
 }
 
+/* The hint after a picture could not be written: the directory only when writing failed (the
+ * module that writes pictures may be missing instead, and its message says what to do). */
+static const char *write_hint(eaw_result e)
+{
+    return e == EAW_ERR_IO ? "check the directory exists and is writable" : NULL;
+}
+
 static int write_pictures(const options *o, const eaw_display *disp, const image *ref,
                           const image *t, const eaw_rect *rg, int index, int count, written *w)
 {
@@ -759,9 +766,10 @@ static int write_pictures(const options *o, const eaw_display *disp, const image
     int rc = EXIT_WITHIN;
     if (o->diff_image) {
         numbered_path(o->diff_image, index, count, path, sizeof path);
-        if (eaw_write_error_map(path, map, rg->w, rg->h, vmax, "mean |test - ref| over channels",
-                                err, sizeof err) != EAW_OK)
-            rc = trouble(path, err, "check the directory exists and is writable");
+        eaw_result e = eaw_write_error_map(path, map, rg->w, rg->h, vmax,
+                                           "mean |test - ref| over channels", err, sizeof err);
+        if (e != EAW_OK)
+            rc = trouble(path, err, write_hint(e));
         else
             rc = remember(w, path);
     }
@@ -784,9 +792,11 @@ static int write_pictures(const options *o, const eaw_display *disp, const image
             snprintf(l2, sizeof l2, "error: mean |test - ref|");
             const char *const labels[3] = {l0, l1, l2};
             numbered_path(o->montage, index, count, path, sizeof path);
-            if (eaw_write_montage(path, (const float *const *)rp, (const float *const *)tp, map,
-                                  rg->w, rg->h, vmax, labels, err, sizeof err) != EAW_OK)
-                rc = trouble(path, err, "check the directory exists and is writable");
+            eaw_result e =
+                eaw_write_montage(path, (const float *const *)rp, (const float *const *)tp, map,
+                                  rg->w, rg->h, vmax, labels, err, sizeof err);
+            if (e != EAW_OK)
+                rc = trouble(path, err, write_hint(e));
             else
                 rc = remember(w, path);
         }

@@ -74,6 +74,10 @@ fi
 expect_exit 1 env EAW_OIIO_MODULE="$TEST_TMP/none.so" "$EAWDENOISE" "$IN" -o cs.exr --colorspace sRGB -q &&
     expect_msg "eawdenoise: $IN: --colorspace needs the OpenImageIO/OpenColorIO module eaw-oiio.so, but $TEST_TMP/none.so does not load (" &&
     ok "EAW_OIIO_MODULE that does not load"
+# eawdiff's pictures likewise: the module's message, without a hint about the directory.
+expect_exit 2 env EAW_OIIO_MODULE="$TEST_TMP/none.so" "$EAWDIFF" --diff-image err.png "$IN" "$IN" &&
+    expect_msg "eawdiff: err.png: error pictures needs the OpenImageIO/OpenColorIO module eaw-oiio.so, but $TEST_TMP/none.so does not load (" &&
+    case $OUT in *writable*) fail "eawdiff hints at the directory for a module that does not load: $OUT" ;; *) ok "eawdiff: module that does not load" ;; esac
 # A module of another version.
 printf 'const char eaw_oiio_module_version[] = "0.0.0-other";\n' >old.c
 ${CC:-cc} -shared -fPIC -o old.so old.c || fail "cannot build old.so"
