@@ -145,6 +145,33 @@ found:
 }
 
 /* Distinct "Layer.Pass" prefixes of the file, comma-separated, for error messages. */
+/* 1 when some channel NAME.R (or .X) has its NAME.G and NAME.B (.Y and .Z) in the same part. */
+static int has_triplet(const eaw_exr *f)
+{
+    static const char *const sets[2][3] = {{"R", "G", "B"}, {"X", "Y", "Z"}};
+    for (int p = 0; p < f->nparts; p++)
+        for (int c = 0; c < f->parts[p].nchannels; c++) {
+            const char *name = f->parts[p].channels[c].name, *last = strrchr(name, '.');
+            const char *comp = last ? last + 1 : name;
+            for (int s = 0; s < 2; s++) {
+                if (strcasecmp(comp, sets[s][0]) != 0) continue;
+                int found = 1;
+                for (int k = 1; k < 3 && found; k++) {
+                    char other[512];
+                    snprintf(other, sizeof other, "%.*s%s", (int)(comp - name), name, sets[s][k]);
+                    found = eaw_exr_find(&f->parts[p], other) >= 0;
+                    if (!found && comp[0] >= 'a') { /* lower case: beauty.r, beauty.g */
+                        snprintf(other, sizeof other, "%.*s%c", (int)(comp - name), name,
+                                 sets[s][k][0] - 'A' + 'a');
+                        found = eaw_exr_find(&f->parts[p], other) >= 0;
+                    }
+                }
+                if (found) return 1;
+            }
+        }
+    return 0;
+}
+
 static void list_passes(const eaw_exr *f, char *out, size_t n)
 {
     enum { MAXSEEN = 40 };
@@ -281,10 +308,13 @@ eaw_result eaw_aov_detect(const eaw_exr *f, const eaw_aov_overrides *ov, eaw_aov
     if (c->part < 0) {
         char passes[2048];
         list_passes(f, passes, sizeof passes);
+        /* --color helps only if some pass has three components to be the colour. */
         fmt(err, errlen,
             "no colour channels (Combined.R/G/B, Noisy Image or R,G,B); passes in the file: %s; "
-            "say which with --color LAYER.PASS",
-            passes);
+            "%s",
+            passes,
+            has_triplet(f) ? "say which with --color LAYER.PASS"
+                           : "none has three channels (.R/.G/.B or .X/.Y/.Z) to be the colour");
         return EAW_ERR_CHANNELS;
     }
     /* Alpha sits beside the colour channels: same prefix, suffix A. */

@@ -38,6 +38,8 @@ write(f"{out}/normal_small.exr", 20, 12, ["R", "G", "B"], nrm[:12, :20])
 write(f"{out}/normal_offset.exr", w, h, ["R", "G", "B"], nrm, dw=(3, 2))
 # No colour at all.
 write(f"{out}/nocolor.exr", w, h, ["N.X", "N.Y", "N.Z"], nrm)
+# Single channels only (a grey render, a depth map): nothing --color could name.
+write(f"{out}/grey.exr", w, h, ["Y", "Z"], np.concatenate([col[:, :, :1], pos[:, :, :1]], axis=2))
 # Two view layers with colour: ambiguous without --layer.
 two = np.concatenate([col, col * 0.5], axis=2)
 write(f"{out}/twolayers.exr", w, h,

@@ -26,6 +26,11 @@ expect_exit 1 "$EAWDENOISE" nocolor.exr -o out.exr &&
     expect_msg "--color"
 no_output out.exr
 
+expect_exit 1 "$EAWDENOISE" grey.exr -o out.exr &&
+    expect_msg "eawdenoise: grey.exr: no colour channels (Combined.R/G/B, Noisy Image or R,G,B); passes in the file: Y, Z; none has three channels (.R/.G/.B or .X/.Y/.Z) to be the colour" &&
+    case $OUT in *--color*) fail "--color suggested for a file with no three-channel pass" ;; esac
+no_output out.exr
+
 expect_exit 1 "$EAWDENOISE" twolayers.exr -o out.exr &&
     expect_msg "eawdenoise: twolayers.exr: 2 view layers with colour (Bg, Fg); pick one with --layer NAME"
 no_output out.exr
