@@ -16,6 +16,7 @@
 #include "eaw.h"
 #include "exrio.h"
 #include "diffreport.h"
+#include "json.h"
 #include "metrics.h"
 #include "preview.h"
 
@@ -388,9 +389,14 @@ typedef struct image {
     const float *plane[MAXC];
 } image;
 
+/* The last trouble, for --json's error object (the run stops at its first). */
+static char trouble_file[4096], trouble_what[2048];
+
 static int trouble(const char *file, const char *what, const char *hint)
 {
     fprintf(stderr, PROG ": %s: %s%s%s\n", file, what, hint ? "; " : "", hint ? hint : "");
+    snprintf(trouble_file, sizeof trouble_file, "%s", file);
+    snprintf(trouble_what, sizeof trouble_what, "%s", what);
     return EXIT_TROUBLE;
 }
 
@@ -988,6 +994,14 @@ int main(int argc, char **argv)
     }
     rc = status;
 out:
+    /* A script reading --json gets an object either way; usage errors (before this) get none. */
+    if (rc == EXIT_TROUBLE && o.json && trouble_what[0]) {
+        fputs("{\"status\": \"error\", \"file\": ", stdout);
+        eaw_json_str(stdout, trouble_file);
+        fputs(", \"error\": ", stdout);
+        eaw_json_str(stdout, trouble_what);
+        fputs("}\n", stdout);
+    }
     forget(&pics, rc == EXIT_TROUBLE);
     free(dbuf);
     if (timg)

@@ -116,4 +116,15 @@ r = list(csv.DictReader(open("mp.csv")))[0]
 assert abs(float(r["rmse"]) - float(sys.argv[1])) < 1e-6 and abs(float(r["max"]) - float(sys.argv[1])) < 1e-6, r
 PYEOF
 done
+# --json with an input that cannot be read: exit 2 and one error object on stdout; a usage error
+# (before any file) prints none.
+js=$("$EAWDIFF" --json ref.exr nosuch.exr 2>/dev/null)
+[ $? -eq 2 ] || fail "--json trouble: exit status"
+printf '%s\n' "$js" | $PY -c '
+import json, sys
+j = json.load(sys.stdin)
+assert j == {"status": "error", "file": "nosuch.exr", "error": "cannot open: No such file or directory"}, j
+' && ok "--json error object" || fail "--json error object: $js"
+[ -z "$("$EAWDIFF" --json --bogus ref.exr ref.exr 2>/dev/null)" ] && ok "usage error: no JSON" ||
+    fail "a usage error printed JSON"
 finish
