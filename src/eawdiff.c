@@ -19,6 +19,7 @@
 #include "json.h"
 #include "metrics.h"
 #include "preview.h"
+#include "tmpfiles.h"
 
 #define PROG "eawdiff"
 #define MAX_FAIL EAW_DIFF_MAX_FAIL
@@ -823,6 +824,15 @@ int main(int argc, char **argv)
     int ntests;
     if ((rc = collect_tests(argc, argv, first + 1, &tests, &ntests))) return rc;
     if ((rc = check_pictures(&o, argv[first], tests, ntests))) return rc;
+    /* Leftovers of a killed run into these pictures go, and a signal now leaves none of ours. */
+    for (int i = 0; i < ntests; i++)
+        for (int k = 0; k < 2; k++) {
+            const char *pic = k ? o.montage : o.diff_image;
+            char path[4096];
+            if (!pic) continue;
+            numbered_path(pic, i, ntests, path, sizeof path);
+            eaw_tmp_guard(path, NULL);
+        }
 
     /* The display transform is set up first: a bad --view is trouble before any work. */
     eaw_display *disp = NULL;

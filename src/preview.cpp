@@ -1,6 +1,8 @@
 // preview.cpp: OpenColorIO display transforms and OpenImageIO error pictures behind preview.h.
 #include "preview.h"
 
+#include "imageio.h"
+
 #include <OpenColorIO/OpenColorIO.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -246,11 +248,14 @@ eaw_result save(const char *path, Canvas &cv, const std::vector<Text> &texts, ch
                      "eawdiff: %s: labels not drawn (OpenImageIO found no font); install "
                      "fonts-dejavu-core\n",
                      path);
-    // Atomic: a temporary next to the target (keeping the .png suffix for the writer), renamed.
-    std::string p(path), dir = ".", base = p;
-    size_t sl = p.rfind('/');
-    if (sl != std::string::npos) dir = p.substr(0, sl ? sl : 1), base = p.substr(sl + 1);
-    std::string tmp = dir + "/." + base + ".tmp" + std::to_string(getpid()) + ".png";
+    // Atomic: a temporary next to the target, renamed; named as every atomic write's is
+    // (imageio_tmp.c), so that a killed run's leftover is recognised and removed (tmpfiles.c).
+    char tbuf[4096];
+    if (eaw_image_tmp_path(path, tbuf, sizeof tbuf) != EAW_OK) {
+        set_err(errbuf, errlen, "the picture's path is too long");
+        return EAW_ERR_ARG;
+    }
+    std::string tmp(tbuf);
     if (!own.write(tmp, OIIO::TypeDesc::UINT8, "png")) {
         std::string e = own.geterror();
         std::remove(tmp.c_str());
