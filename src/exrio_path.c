@@ -1,5 +1,6 @@
 /* exrio_path.c: file names for atomic EXR writes: temporaries, leftovers, same-file checks. */
 #include "exrio_internal.h"
+#include "imageio.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,12 +15,13 @@ char *eaw_exr_temp_path(const char *path)
     /* Next to the target: rename() is atomic only within one file system. */
     const char *slash = strrchr(path, '/');
     size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
-    const char *base = slash ? slash + 1 : path;
+    char key[EAW_TMP_KEY_MAX + 1];
+    eaw_tmp_key(slash ? slash + 1 : path, key); /* a long name's is shorter (imageio.h) */
     size_t tlen = strlen(path) + 64;
     char *tmp = malloc(tlen);
     if (!tmp) return NULL;
     unsigned long n = __atomic_fetch_add(&tmp_counter, 1, __ATOMIC_RELAXED);
-    snprintf(tmp, tlen, "%.*s.%s.eawtmp-%ld-%lu", (int)dirlen, path, base, (long)getpid(), n);
+    snprintf(tmp, tlen, "%.*s.%s.eawtmp-%ld-%lu", (int)dirlen, path, key, (long)getpid(), n);
     return tmp;
 }
 

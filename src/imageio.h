@@ -60,8 +60,16 @@ typedef struct eaw_image_out {
  * OpenImageIO outputs get them as oiio:ColorSpace / chromaticities metadata. */
 eaw_result eaw_image_write(const char *path, const eaw_image_out *img, char *err, size_t errlen);
 
-/* The temporary name of an atomic write of path: "DIR/.BASE.eawtmp-PID-N" (tmpfiles.h). */
+/* The temporary name of an atomic write of path: "DIR/.KEY.eawtmp-PID-N" (tmpfiles.h). */
 eaw_result eaw_image_tmp_path(const char *path, char *tmp, size_t len);
+
+/* The target's part of its temporaries' names (every atomic write's, exrio.c's too): the base
+ * name itself up to EAW_TMP_KEY_MAX bytes; a longer one is cut to EAW_TMP_KEY_MAX - 17 bytes
+ * and "~" and 16 hex digits of a hash of the whole name are appended, so that the temporary's
+ * name (the key, 1 + 8 bytes of ".eawtmp-" and up to 7 + 1 + 10 digits of pid and counter) stays
+ * within the 255 bytes a file name may have. */
+#define EAW_TMP_KEY_MAX 228
+void eaw_tmp_key(const char *base, char key[EAW_TMP_KEY_MAX + 1]);
 
 #ifdef __cplusplus
 }

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "frames.h"
+#include "imageio.h"
 #include "json.h"
 #include "preview_out.h"
 #include "tmpfiles.h"
@@ -411,8 +412,19 @@ static int is_our_output(const char *path, void *ctx)
 {
     run *r = ctx;
     int fr;
-    return eaw_pattern_match(&r->out, path, &fr) &&
-           bsearch(&fr, r->frames.v, r->frames.n, sizeof fr, cmp_int) != NULL;
+    if (eaw_pattern_match(&r->out, path, &fr))
+        return bsearch(&fr, r->frames.v, r->frames.n, sizeof fr, cmp_int) != NULL;
+    /* A long output name is in its temporaries' names only as a key (imageio.h): compared
+     * frame by frame, for such names only. */
+    const char *b = strrchr(path, '/');
+    b = b ? b + 1 : path;
+    if (strlen(b) != EAW_TMP_KEY_MAX || b[EAW_TMP_KEY_MAX - 17] != '~') return 0;
+    char out[PATHLEN];
+    for (size_t i = 0; i < r->frames.n; i++)
+        if (eaw_pattern_format(&r->out, r->frames.v[i], out, sizeof out) < PATHLEN &&
+            eaw_tmp_same_target(path, out))
+            return 1;
+    return 0;
 }
 
 static int cmp_str(const void *a, const void *b)

@@ -11,6 +11,8 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include "imageio.h"
+
 static const char MARK[] = ".eawtmp-";
 
 int eaw_tmp_parse(const char *name, char *target, size_t tlen, long *pid)
@@ -144,9 +146,21 @@ void eaw_tmp_remove_own(void)
     }
 }
 
+/* The leftover's target (its directory as the output spells it, then the key) is the output's:
+ * a long base name is in the temporary's name only as its key (imageio.h). */
 static int same_path(const char *path, void *ctx)
 {
-    return strcmp(path, (const char *)ctx) == 0;
+    return eaw_tmp_same_target(path, (const char *)ctx);
+}
+
+int eaw_tmp_same_target(const char *target, const char *path)
+{
+    const char *ts = strrchr(target, '/'), *ps = strrchr(path, '/');
+    size_t td = ts ? (size_t)(ts - target) + 1 : 0, pd = ps ? (size_t)(ps - path) + 1 : 0;
+    if (td != pd || strncmp(target, path, td) != 0) return 0;
+    char key[EAW_TMP_KEY_MAX + 1];
+    eaw_tmp_key(path + pd, key);
+    return strcmp(target + td, key) == 0;
 }
 
 static void guard_handler(int sig)

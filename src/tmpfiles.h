@@ -9,9 +9,14 @@
 extern "C" {
 #endif
 
-/* eaw_exr_write writes TARGET through "DIR/.TARGET.eawtmp-PID-N" and renames it into place.
- * Parses such a base name: 1 with the target's base name in target and the writer's pid. */
+/* eaw_exr_write writes TARGET through "DIR/.KEY.eawtmp-PID-N" and renames it into place, KEY
+ * the target's base name or, for one longer than EAW_TMP_KEY_MAX bytes, a shorter key of it
+ * (eaw_tmp_key, imageio.h). Parses such a base name: 1 with KEY in target and the writer's pid. */
 int eaw_tmp_parse(const char *name, char *target, size_t tlen, long *pid);
+
+/* 1 when target ("DIR/KEY" as eaw_tmp_clean_stale passes it to mine) is the target of path's
+ * temporaries: the same directory as spelled, and KEY path's key. */
+int eaw_tmp_same_target(const char *target, const char *path);
 
 /* 1 if no process pid runs here any more (or pid is this process, which has not written yet
  * when it cleans: a pid reused after a reboot or in a container). */
