@@ -38,23 +38,6 @@ size_t eaw_default_max_memory(void)
     return (size_t)pages * (size_t)size / 2;
 }
 
-/* Same file by device and inode: the output must never replace an input. */
-static int same_file(const char *a, const char *b)
-{
-    struct stat sa, sb;
-    if (stat(a, &sa) != 0 || stat(b, &sb) != 0) return 0;
-    return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
-}
-
-/* Same file, or the same name once normalised: a file to be written need not exist yet. */
-static int same_path(const char *a, const char *b)
-{
-    if (strcmp(a, b) == 0 || same_file(a, b)) return 1;
-    char na[4096], nb[4096];
-    return eaw_path_normalize(a, na, sizeof na, NULL) &&
-           eaw_path_normalize(b, nb, sizeof nb, NULL) && strcmp(na, nb) == 0;
-}
-
 /* Neither -o nor --preview may replace an input, nor each other: the preview is written first,
  * so an output of the same name would replace it without a word. */
 static eaw_result check_paths(const eaw_denoise_opts *o, char *err, size_t errlen,
@@ -65,19 +48,19 @@ static eaw_result check_paths(const eaw_denoise_opts *o, char *err, size_t errle
     for (int w = 0; w < 2; w++) {
         if (!path[w]) continue;
         *errfile = path[w];
-        if (same_path(o->input, path[w])) {
+        if (eaw_same_path(o->input, path[w])) {
             snprintf(err, errlen, "%s would overwrite the input; choose another %s", what[w],
                      opt[w]);
             return EAW_ERR_ARG;
         }
         for (int k = 1; k < EAW_AOV_COUNT; k++)
-            if (o->aov_file[k] && same_path(o->aov_file[k], path[w])) {
+            if (o->aov_file[k] && eaw_same_path(o->aov_file[k], path[w])) {
                 snprintf(err, errlen, "%s would overwrite the %s input; choose another %s", what[w],
                          eaw_aov_kind_name((eaw_aov_kind)k), opt[w]);
                 return EAW_ERR_ARG;
             }
     }
-    if (path[1] && same_path(o->output, o->preview)) {
+    if (path[1] && eaw_same_path(o->output, o->preview)) {
         snprintf(err, errlen, "preview would overwrite the output; choose another --preview");
         return EAW_ERR_ARG;
     }

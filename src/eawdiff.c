@@ -15,6 +15,7 @@
 #include "aov.h"
 #include "eaw.h"
 #include "exrio.h"
+#include "frames.h"
 #include "diffreport.h"
 #include "json.h"
 #include "metrics.h"
@@ -454,32 +455,6 @@ static void numbered_path(const char *path, int index, int count, char *out, siz
     snprintf(out, len, "%.*s.%d%s", (int)(dot - path), path, index + 1, dot);
 }
 
-/* The directory part of path into dir ("." when there is none); returns the base name. */
-static const char *split_dir(const char *path, char *dir, size_t len)
-{
-    const char *slash = strrchr(path, '/');
-    if (!slash) {
-        snprintf(dir, len, ".");
-        return path;
-    }
-    snprintf(dir, len, "%.*s", slash == path ? 1 : (int)(slash - path), path);
-    return slash + 1;
-}
-
-/* 1 if a and b are one file: the same spelling, the same inode when both exist (a symlink, a
- * hard link, "./a"), or, when neither exists yet, the same name in the same directory. */
-static int same_file(const char *a, const char *b)
-{
-    if (!strcmp(a, b)) return 1;
-    struct stat sa, sb;
-    int ea = stat(a, &sa) == 0, eb = stat(b, &sb) == 0;
-    if (ea || eb) return ea && eb && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
-    char da[4096], db[4096];
-    const char *ba = split_dir(a, da, sizeof da), *bb = split_dir(b, db, sizeof db);
-    return !strcmp(ba, bb) && stat(da, &sa) == 0 && stat(db, &sb) == 0 && sa.st_dev == sb.st_dev &&
-           sa.st_ino == sb.st_ino;
-}
-
 /* NAME.png, any case, with a NAME: the writer is PNG only, and numbered_path puts the test's
  * number before the last dot. */
 static int png_name(const char *path)
@@ -499,7 +474,7 @@ static int check_pictures(const options *o, const char *ref, const char *const *
         if (name[k] && !png_name(name[k]))
             return usage_error("%s: '%s' is not NAME.png (pictures are PNG files)", opt[k],
                                name[k]);
-    if (name[0] && name[1] && same_file(name[0], name[1]))
+    if (name[0] && name[1] && eaw_same_path(name[0], name[1]))
         return usage_error("--diff-image '%s' and --montage '%s' are the same file; give each "
                            "its own",
                            name[0], name[1]);

@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 /* Finds the next token at or after s: returns its start and sets *len and *width, or NULL. */
@@ -487,4 +488,15 @@ eaw_result eaw_shard_from_env(int *k, int *n, int *found, char *err, size_t errl
     *n = (int)count;
     *found = 1;
     return EAW_OK;
+}
+
+int eaw_same_path(const char *a, const char *b)
+{
+    if (strcmp(a, b) == 0) return 1;
+    struct stat sa, sb;
+    if (stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino)
+        return 1;
+    char na[4096], nb[4096];
+    return eaw_path_normalize(a, na, sizeof na, NULL) &&
+           eaw_path_normalize(b, nb, sizeof nb, NULL) && strcmp(na, nb) == 0;
 }

@@ -48,6 +48,10 @@ typedef struct eaw_path_cache {
  * is too short. */
 int eaw_path_normalize(const char *path, char *out, size_t outlen, eaw_path_cache *cache);
 
+/* 1 when a and b name the same file: the same string, the same device and inode (both exist),
+ * or the same name once normalised (eaw_path_normalize: for a file not written yet). */
+int eaw_same_path(const char *a, const char *b);
+
 /* A set of frames, ascending, no duplicates. */
 typedef struct eaw_frames {
     int *v;

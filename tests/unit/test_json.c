@@ -9,33 +9,39 @@
 #include "check.h"
 #include "json.h"
 
-/* eaw_json_str(s) or eaw_json_num(v) as a string (static buffer). */
-static const char *str_of(const char *s)
+/* What one eaw_json_* call writes, as a string (static buffer): start() opens the stream,
+ * take() closes it and returns its text. */
+static char *mem;
+static size_t memlen;
+
+static FILE *start(void)
+{
+    return open_memstream(&mem, &memlen);
+}
+
+static const char *take(FILE *f)
 {
     static char buf[256];
-    char *m = NULL;
-    size_t len = 0;
-    FILE *f = open_memstream(&m, &len);
     if (!f) return "";
-    eaw_json_str(f, s);
     fclose(f);
-    snprintf(buf, sizeof buf, "%s", m);
-    free(m);
+    snprintf(buf, sizeof buf, "%s", mem);
+    free(mem);
+    mem = NULL;
     return buf;
+}
+
+static const char *str_of(const char *s)
+{
+    FILE *f = start();
+    if (f) eaw_json_str(f, s);
+    return take(f);
 }
 
 static const char *num_of(double v)
 {
-    static char buf[64];
-    char *m = NULL;
-    size_t len = 0;
-    FILE *f = open_memstream(&m, &len);
-    if (!f) return "";
-    eaw_json_num(f, v);
-    fclose(f);
-    snprintf(buf, sizeof buf, "%s", m);
-    free(m);
-    return buf;
+    FILE *f = start();
+    if (f) eaw_json_num(f, v);
+    return take(f);
 }
 
 #define SAME(got, want)                                                                            \
