@@ -8,6 +8,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
@@ -82,6 +83,8 @@ int eaw_tmp_clean_stale(const char *dir, int (*mine)(const char *path, void *ctx
 
 #define MAX_WATCH 64
 static int watch_fd[MAX_WATCH];
+static dev_t watch_dev[MAX_WATCH];
+static ino_t watch_ino[MAX_WATCH];
 static volatile sig_atomic_t nwatch;
 static char own_mark[64]; /* ".eawtmp-PID-" */
 static size_t own_len;
@@ -95,6 +98,17 @@ void eaw_tmp_watch_dir(const char *dir)
     if (nwatch >= MAX_WATCH) return;
     int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (fd < 0) return;
+    /* A directory watched already (every guarded output and picture calls this; eawdiff's
+     * numbered pictures share one directory) is not watched twice: one descriptor each. */
+    struct stat st;
+    if (fstat(fd, &st) == 0)
+        for (int i = 0; i < nwatch; i++)
+            if (watch_dev[i] == st.st_dev && watch_ino[i] == st.st_ino) {
+                close(fd);
+                return;
+            }
+    watch_dev[nwatch] = st.st_dev;
+    watch_ino[nwatch] = st.st_ino;
     watch_fd[nwatch] = fd;
     nwatch = nwatch + 1;
 }

@@ -1,5 +1,6 @@
 /* test_frames_tmp.c: temporaries of atomic writes: names parsed, dead writers' files removed,
  * live writers' and other targets' kept, and the signal-path removal of this process's own. */
+#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -32,6 +33,18 @@ static int only_f1(const char *path, void *ctx)
     const char *want = ctx;
     size_t l = strlen(path), w = strlen(want);
     return l >= w && strcmp(path + l - w, want) == 0;
+}
+
+/* Open file descriptors of this process (-1 when /proc cannot tell). */
+static int count_fds(void)
+{
+    DIR *d = opendir("/proc/self/fd");
+    if (!d) return -1;
+    int n = 0;
+    while (readdir(d))
+        n++;
+    closedir(d);
+    return n; /* includes ".", "..", and d's own descriptor, alike in every call */
 }
 
 int main(void)
@@ -86,10 +99,18 @@ int main(void)
     /* The signal path removes exactly this process's temporaries in watched directories. */
     snprintf(own, sizeof own, ".f3.exr.eawtmp-%ld-5", (long)getpid());
     touch(dir, own);
+    const int fds0 = count_fds();
     eaw_tmp_watch_dir(dir);
+    /* The same directory again, also spelled otherwise: still one descriptor. */
+    char again[600];
+    snprintf(again, sizeof again, "%s/.", dir);
+    for (int i = 0; i < 10; i++)
+        eaw_tmp_watch_dir(i % 2 ? again : dir);
+    CHECK(count_fds() == fds0 + 1);
     eaw_tmp_remove_own();
     CHECK(!there(dir, own) && there(dir, live) && there(dir, "f1.exr"));
     eaw_tmp_unwatch_all();
+    CHECK(count_fds() == fds0);
 
     char p[512];
     snprintf(p, sizeof p, "%s/%s", dir, live);
