@@ -118,6 +118,23 @@ static int usage_error(const char *fmt, const char *a, const char *b)
     return EXIT_USAGE;
 }
 
+/* " (--is is taken as --isa)" when the option whose value optarg is was typed as a prefix of
+ * full (getopt_long accepts unique prefixes: a user of another tool's --is should see why an
+ * instruction set was expected), else "". argv[optind - 1] is the value itself or --name=value. */
+static const char *abbrev_note(char **argv, const char *full)
+{
+    static char note[160];
+    const char *tok = argv[optind - 1];
+    size_t len;
+    if (tok == optarg) tok = argv[optind - 2];
+    if (strncmp(tok, "--", 2) != 0) return "";
+    const char *eq = strchr(tok, '=');
+    len = eq ? (size_t)(eq - tok) : strlen(tok);
+    if (len == strlen(full) && strncmp(tok, full, len) == 0) return "";
+    snprintf(note, sizeof note, " (%.*s is taken as %s)", (int)(len > 64 ? 64 : len), tok, full);
+    return note;
+}
+
 static int parse_int(const char *opt, const char *s, int lo, int hi, int *out)
 {
     char *end;
@@ -442,7 +459,7 @@ static int parse_args(int argc, char **argv, cli *out)
                 o.params.variance_estimator = 2;
             else
                 return usage_error("--variance-estimator: '%s' is neither 'moments' nor 'mad'%s",
-                                   optarg, "");
+                                   optarg, abbrev_note(argv, "--variance-estimator"));
             break;
         case OPT_NO_SKIP:
             o.params.no_skip = 1;
@@ -478,7 +495,7 @@ static int parse_args(int argc, char **argv, cli *out)
                 o.params.color_distance = EAW_COLOR_DISTANCE_LOG;
             else
                 return usage_error("--color-distance: '%s' is neither 'linear' nor 'log'%s", optarg,
-                                   "");
+                                   abbrev_note(argv, "--color-distance"));
             break;
         case OPT_SIGMA_N:
             if (!literal_opt) literal_opt = "--sigma-normal";
@@ -497,13 +514,13 @@ static int parse_args(int argc, char **argv, cli *out)
                 o.params.mode = EAW_MODE_AUTO;
             else
                 return usage_error("--mode: unknown mode '%s'%s (known: literal, auto)", optarg,
-                                   "");
+                                   abbrev_note(argv, "--mode"));
             break;
         case OPT_ISA:
             if (!parse_isa(optarg, &o.params.isa))
                 return usage_error("--isa: unknown instruction set '%s'%s (known: auto, "
                                    "reference, scalar, avx2, avx512)",
-                                   optarg, "");
+                                   optarg, abbrev_note(argv, "--isa"));
             break;
         case OPT_LAYER:
             o.ov.layer = optarg;
@@ -539,7 +556,7 @@ static int parse_args(int argc, char **argv, cli *out)
             if (!parse_compression(optarg, &o.wopts.compression))
                 return usage_error("--compression: unknown compression '%s'%s (known: none, rle, "
                                    "zips, zip, piz, pxr24, b44, b44a)",
-                                   optarg, "");
+                                   optarg, abbrev_note(argv, "--compression"));
             /* Refused here, not file by file at write time (every frame of a sequence). */
             if (o.wopts.compression == COMP_DWAA || o.wopts.compression == COMP_DWAB)
                 return usage_error("--compression %s: %s compression cannot be written by "
@@ -586,7 +603,8 @@ static int parse_args(int argc, char **argv, cli *out)
             else if (strcmp(optarg, "skip") == 0)
                 out->missing_skip = 1;
             else
-                return usage_error("--missing: '%s' is neither 'error' nor 'skip'%s", optarg, "");
+                return usage_error("--missing: '%s' is neither 'error' nor 'skip'%s", optarg,
+                                   abbrev_note(argv, "--missing"));
             break;
         case OPT_SKIP_EXISTING:
             out->skip_existing = 1;
@@ -607,7 +625,7 @@ static int parse_args(int argc, char **argv, cli *out)
                 out->shard_block = 1;
             else
                 return usage_error("--shard-mode: '%s' is neither 'roundrobin' nor 'block'%s",
-                                   optarg, "");
+                                   optarg, abbrev_note(argv, "--shard-mode"));
             break;
         case OPT_PIPELINE_DEPTH:
             if (!parse_int("--pipeline-depth", optarg, 1, 8, &out->depth)) return EXIT_USAGE;

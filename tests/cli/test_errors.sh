@@ -52,6 +52,13 @@ no_output out.exr
 expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --bogus &&
     expect_msg "eawdenoise: unknown option '--bogus'; see 'eawdenoise --help'"
 expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr -Z && expect_msg "unknown option '-Z'"
+# A value error of an option reached by a prefix names the prefix (OIDN's --is is not --isa).
+expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --is 1.0 &&
+    expect_msg "eawdenoise: --isa: unknown instruction set '1.0' (--is is taken as --isa) (known:"
+expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --mo=lit &&
+    expect_msg "--mode: unknown mode 'lit' (--mo is taken as --mode)"
+expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --isa 1.0 &&
+    expect_msg "unknown instruction set '1.0' (known:"
 expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --levels abc &&
     expect_msg "eawdenoise: --levels: 'abc' is not a whole number from 1 to 30"
 expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --levels 31 && expect_msg "from 1 to 30"
