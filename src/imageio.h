@@ -70,6 +70,9 @@ eaw_result eaw_image_tmp_path(const char *path, char *tmp, size_t len);
  * within the 255 bytes a file name may have. */
 #define EAW_TMP_KEY_MAX 228
 void eaw_tmp_key(const char *base, char key[EAW_TMP_KEY_MAX + 1]);
+/* 1 when key has the shape of a cut key (EAW_TMP_KEY_MAX bytes, "~" before the 16 hex digits):
+ * its target can be found only by computing the keys of candidate names. */
+int eaw_tmp_key_is_cut(const char *key);
 
 #ifdef __cplusplus
 }

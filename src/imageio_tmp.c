@@ -25,6 +25,11 @@ void eaw_tmp_key(const char *base, char key[EAW_TMP_KEY_MAX + 1])
              (unsigned long long)h);
 }
 
+int eaw_tmp_key_is_cut(const char *key)
+{
+    return strlen(key) == EAW_TMP_KEY_MAX && key[EAW_TMP_KEY_MAX - 17] == '~';
+}
+
 eaw_result eaw_image_tmp_path(const char *path, char *tmp, size_t len)
 {
     static unsigned long counter;

@@ -418,7 +418,7 @@ static int is_our_output(const char *path, void *ctx)
      * frame by frame, for such names only. */
     const char *b = strrchr(path, '/');
     b = b ? b + 1 : path;
-    if (strlen(b) != EAW_TMP_KEY_MAX || b[EAW_TMP_KEY_MAX - 17] != '~') return 0;
+    if (!eaw_tmp_key_is_cut(b)) return 0;
     char out[PATHLEN];
     for (size_t i = 0; i < r->frames.n; i++)
         if (eaw_pattern_format(&r->out, r->frames.v[i], out, sizeof out) < PATHLEN &&

@@ -32,6 +32,12 @@ int main(void)
     strcpy(name + 296, ".pfm");
     eaw_tmp_key(name, key2);
     CHECK(strcmp(key, key2) != 0);
+    /* eaw_tmp_key_is_cut tells a cut key from a name of the same length. */
+    CHECK(eaw_tmp_key_is_cut(key) && eaw_tmp_key_is_cut(key2));
+    memset(name, 'a', EAW_TMP_KEY_MAX);
+    name[EAW_TMP_KEY_MAX] = 0;
+    CHECK(!eaw_tmp_key_is_cut(name));
+    CHECK(!eaw_tmp_key_is_cut("out.exr"));
 
     /* A temporary of a long name fits in 255 bytes, parses back to its key, and matches the
      * output it is for (and not the other one). */
