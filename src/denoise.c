@@ -468,12 +468,14 @@ eaw_result eaw_denoise_write(eaw_denoise_job *j, char *err, size_t errlen, const
     eaw_result r = EAW_OK;
     double t2 = now();
     size_t npix = (size_t)st->width * (size_t)st->height;
+    int preview_written = 0;
     if (o->preview) {
         eaw_preview_opts po = {o->preview, o->ocio, o->display, o->view, o->preview_compare};
         *errfile = o->preview;
         r = eaw_preview_write(&po, st->width, st->height, j->frame.color,
                               (const float *const *)j->out, err, errlen);
         if (r != EAW_OK) return r;
+        preview_written = 1;
     }
     if (j->cs) {
         *errfile = o->output;
@@ -538,6 +540,9 @@ eaw_result eaw_denoise_write(eaw_denoise_job *j, char *err, size_t errlen, const
     st->t_write = now() - t2;
 
 done:
+    /* The preview is written first (before the output's colour space conversion, in place): a
+     * failed output takes it back, so that exit 1 leaves no file of this frame behind. */
+    if (r != EAW_OK && preview_written) unlink(o->preview);
     st->t_total = now() - j->t0;
     if (wparts)
         for (int p = 0; p < nw; p++)

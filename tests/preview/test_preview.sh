@@ -83,4 +83,13 @@ expect_exit 2 "$EAWDENOISE" in.exr -o x.exr --preview-compare &&
 expect_exit 2 "$EAWDENOISE" in.exr -o x.exr --preview x.png --view Filmic &&
     expect_msg "eawdenoise: x.png: display 'sRGB', view 'Filmic' need an OpenColorIO config"
 [ -e x.exr ] && fail "x.exr written by a failed run"
+
+# An output that cannot be written takes its preview back (exit 1 leaves nothing of the frame),
+# single file and sequence.
+expect_exit 1 "$EAWDENOISE" in.exr -o nodir/x.exr --preview lost.png &&
+    expect_msg "eawdenoise: nodir/x.exr: cannot create the output file: No such file or directory"
+[ -e lost.png ] && fail "the preview of a failed output was left"
+mkdir -p seq && cp in.exr seq/f_0001.exr && cp in.exr seq/f_0002.exr
+expect_exit 1 "$EAWDENOISE" 'seq/f_####.exr' -o 'nodir/f_####.exr' --preview 'lost_####.png' -q
+[ -e lost_0001.png ] || [ -e lost_0002.png ] && fail "previews of failed outputs were left"
 finish
