@@ -729,6 +729,29 @@ static int parse_args(int argc, char **argv, cli *out)
     return -1;
 }
 
+/* A report that stdout did not take (a full disk, a closed pipe's reader gone without SIGPIPE)
+ * fails the run: a script reading --json would otherwise take silence for success. */
+static int report_flushed(int rc)
+{
+    if (fflush(stdout) == 0 && !ferror(stdout)) return rc;
+    fprintf(stderr, PROG ": stdout: could not write the report: %s\n", strerror(errno));
+    return rc == EXIT_OK ? EXIT_FAILED : rc;
+}
+
+/* The failure object of a run that fails once its options are accepted (eawdenoise(1), --json). */
+static void json_failed(const char *input, const char *output, const char *file, const char *msg)
+{
+    fputs("{\"status\": \"failed\", \"input\": ", stdout);
+    eaw_json_str(stdout, input);
+    fputs(", \"output\": ", stdout);
+    eaw_json_str(stdout, output);
+    fputs(", \"file\": ", stdout);
+    eaw_json_str(stdout, file);
+    fputs(", \"error\": ", stdout);
+    eaw_json_str(stdout, msg);
+    fputs("}\n", stdout);
+}
+
 #ifndef EAW_CLI_NO_MAIN
 static int run_sequence(const cli *a)
 {
@@ -755,11 +778,15 @@ static int run_sequence(const cli *a)
             fprintf(stderr, PROG ": %s; see '" PROG " --help'\n", err);
             return EXIT_USAGE;
         }
-        fprintf(stderr, PROG ": %s\n", err[0] ? err : eaw_result_string(r));
-        return EXIT_FAILED;
+        const char *msg = err[0] ? err : eaw_result_string(r);
+        fprintf(stderr, PROG ": %s\n", msg);
+        /* Failed before any frame (no input matches, a directory that cannot be read): the
+         * patterns stand for the files. */
+        if (a->json) json_failed(a->o.input, a->o.output, a->o.input, msg);
+        return a->json ? report_flushed(EXIT_FAILED) : EXIT_FAILED;
     }
-    if (sum.signal) return 128 + sum.signal;
-    return sum.failed || sum.abandoned ? EXIT_FAILED : EXIT_OK;
+    int rc = sum.signal ? 128 + sum.signal : sum.failed || sum.abandoned ? EXIT_FAILED : EXIT_OK;
+    return a->json ? report_flushed(rc) : rc;
 }
 
 int main(int argc, char **argv)
@@ -775,7 +802,14 @@ int main(int argc, char **argv)
         struct stat sb;
         if (stat(o.output, &sb) == 0 && S_ISREG(sb.st_mode)) {
             if (!quiet) fprintf(stderr, PROG ": %s exists; skipped (--skip-existing)\n", o.output);
-            return EXIT_OK;
+            if (!json) return EXIT_OK;
+            /* As a sequence reports a skipped frame. */
+            fputs("{\"status\": \"skipped\", \"input\": ", stdout);
+            eaw_json_str(stdout, o.input);
+            fputs(", \"output\": ", stdout);
+            eaw_json_str(stdout, o.output);
+            fputs("}\n", stdout);
+            return report_flushed(EXIT_OK);
         }
     }
     /* Leftovers of a killed run into this output go; a signal now leaves none of ours. */
@@ -791,25 +825,18 @@ int main(int argc, char **argv)
         fprintf(stderr, PROG ": %s: %s\n", errfile, msg);
         /* A script reading --json gets an object either way (as a sequence's failed frame). */
         if (json && !list && r != EAW_ERR_ARG) {
-            fputs("{\"status\": \"failed\", \"input\": ", stdout);
-            eaw_json_str(stdout, o.input);
-            fputs(", \"output\": ", stdout);
-            eaw_json_str(stdout, o.output);
-            fputs(", \"file\": ", stdout);
-            eaw_json_str(stdout, errfile);
-            fputs(", \"error\": ", stdout);
-            eaw_json_str(stdout, msg);
-            fputs("}\n", stdout);
+            json_failed(o.input, o.output, errfile, msg);
+            return report_flushed(EXIT_FAILED);
         }
         return r == EAW_ERR_ARG ? EXIT_USAGE : EXIT_FAILED;
     }
-    if (list) return EXIT_OK;
+    if (list) return report_flushed(EXIT_OK);
     if (!quiet) eaw_denoise_warn(stderr, &o, &st);
     if (verbose && !quiet) print_verbose(&o, &st);
     if (json) eaw_denoise_json(stdout, &o, &st);
     if (!quiet && !verbose && isatty(STDERR_FILENO))
         fprintf(stderr, PROG ": %s -> %s (%dx%d, %d levels, %.2f s)\n", o.input, o.output, st.width,
                 st.height, o.params.levels, st.t_total);
-    return EXIT_OK;
+    return json ? report_flushed(EXIT_OK) : EXIT_OK;
 }
 #endif

@@ -109,6 +109,32 @@ assert j == {"status": "failed", "input": "nosuch.exr", "output": "out.exr", "fi
 ' && ok "--json failure object" || fail "--json failure object: $js"
 no_output out.exr
 
+# A sequence that fails before any frame prints the same failure object (the patterns as its
+# files); a --skip-existing skip prints a skipped object as a sequence's frame; a report that
+# stdout cannot take is exit 1 with a message, not silence.
+js=$("$EAWDENOISE" 'nodir/g_####.exr' -o 'o_####.exr' --json 2>/dev/null)
+[ $? -eq 1 ] || fail "--json sequence set-up failure: exit status"
+printf '%s\n' "$js" | $PY -c '
+import json, sys
+j = json.load(sys.stdin)
+assert j["status"] == "failed" and j["input"] == "nodir/g_####.exr" and j["output"] == "o_####.exr", j
+assert j["error"].startswith("nodir/g_####.exr: cannot read the directory nodir/"), j
+' && ok "--json sequence set-up failure object" || fail "--json sequence set-up failure: $js"
+expect_exit 0 "$EAWDENOISE" generic.exr -o skipme.exr -q
+js=$("$EAWDENOISE" generic.exr -o skipme.exr --skip-existing --json 2>/dev/null)
+[ "$js" = '{"status": "skipped", "input": "generic.exr", "output": "skipme.exr"}' ] &&
+    ok "--json skipped object" || fail "--json skip-existing: $js"
+if [ -w /dev/full ]; then
+    "$EAWDENOISE" generic.exr -o full.exr --json >/dev/full 2>full.err
+    [ $? -eq 1 ] && [ "$(cat full.err)" = "eawdenoise: stdout: could not write the report: No space left on device" ] &&
+        ok "--json to a full stdout" || fail "--json to a full stdout: $(cat full.err)"
+    mkdir -p fseq && cp generic.exr fseq/f_0001.exr
+    "$EAWDENOISE" 'fseq/f_####.exr' -o 'fseq/o_####.exr' --json -q >/dev/full 2>full.err
+    [ $? -eq 1 ] && grep -q "could not write the report" full.err &&
+        ok "sequence --json to a full stdout" || fail "sequence --json to a full stdout: $(cat full.err)"
+fi
+rm -f skipme.exr full.exr
+
 # Options that would do nothing are usage errors, not silently ignored.
 expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --zip-level 5 --compression piz &&
     expect_msg "eawdenoise: --zip-level applies to zip and zips compression only; drop it or add --compression zip; see 'eawdenoise --help'"
