@@ -44,10 +44,21 @@ extern "C" {
  * -1.3%. */
 #define EAW_AUTO_LEVEL_TAU 1.0
 
-/* Rec. 709 luminance, the ℓ of the variance-guided weight. */
+/* Rec. 709 luminance, the ℓ of the variance-guided weight, saturated at ±EAW_AUTO_LUMA_MAX: the
+ * weights take differences of two luminances and squares of those times α, and colours near
+ * FLT_MAX would make them Inf - Inf = NaN (a constant FLT_MAX image turned all NaN). Finite
+ * colour up to FLT_MAX / 4 is unchanged by the bound. */
+#define EAW_AUTO_LUMA_MAX 8.5e37f
+/* The largest luminance variance auto mode holds (a deviation of 7.7e17): every variance (the
+ * AOV's, each estimate, and so every propagated one) is saturated there, so that the 5x5 sums
+ * of the estimators (weights up to 256) and the products with weights stay finite; a variance
+ * that overflowed to Inf used to read as 0, no noise, next to a firefly of 5e19. */
+#define EAW_AUTO_VAR_MAX 6e35f
 static inline float eaw_luma(float r, float g, float b)
 {
-    return 0.2126f * r + 0.7152f * g + 0.0722f * b;
+    float l = 0.2126f * r + 0.7152f * g + 0.0722f * b;
+    l = l < EAW_AUTO_LUMA_MAX ? l : EAW_AUTO_LUMA_MAX;
+    return l > -EAW_AUTO_LUMA_MAX ? l : -EAW_AUTO_LUMA_MAX;
 }
 
 /* EAW_MODE_AUTO behind eaw_filter_ws (arguments already checked there, params->threads > 0;

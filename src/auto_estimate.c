@@ -308,7 +308,8 @@ void eaw_auto_var_mad(const float *lum, const float *valid, int width, int heigh
                 if (!isnan(d)) buf[m++] = d;
             }
         float med = m >= 16 ? eaw_auto_median(buf, (size_t)m) : gmed;
-        tile[t] = (float)(med * med * scale);
+        const double v = (double)med * med * scale;
+        tile[t] = v < EAW_AUTO_VAR_MAX ? (float)v : EAW_AUTO_VAR_MAX;
     }
     for (int y = 0; y < height; y++)
         for (int x = 0; x < width; x++) {

@@ -18,6 +18,7 @@ eaw_result eaw_auto_filter_avx512(const eaw_frame *frame, float *const out[3],
                                   const eaw_params *params, eaw_report *report, eaw_workspace *ws);
 
 #ifdef AUTO_FILTER_FN
+#include <float.h>
 #include <math.h>
 #include <omp.h>
 #include <stdint.h>
@@ -87,6 +88,14 @@ static inline int finite_f(float x)
         uint32_t u;
     } v = {x};
     return (v.u & 0x7f800000u) != 0x7f800000u;
+}
+
+/* v saturated at +-FLT_MAX: finite illumination times a finite albedo (or plus an emission)
+ * can overflow, and finite input gives finite output. */
+static inline float sat_f(float v)
+{
+    v = v < FLT_MAX ? v : FLT_MAX;
+    return v > -FLT_MAX ? v : -FLT_MAX;
 }
 
 /* Background in auto mode: flagged by frame->background, or alpha 0. */
@@ -173,9 +182,9 @@ static void output_row(const outpass *P, int y)
             float v0 = r0[x] * f0 + (finite_f(ex0) ? ex0 : 0.0f);
             float v1 = r1[x] * f1 + (finite_f(ex1) ? ex1 : 0.0f);
             float v2 = r2[x] * f2 + (finite_f(ex2) ? ex2 : 0.0f);
-            d0[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv0 : v0;
-            d1[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv1 : v1;
-            d2[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv2 : v2;
+            d0[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv0 : sat_f(v0);
+            d1[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv1 : sat_f(v1);
+            d2[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv2 : sat_f(v2);
         }
     } else {
 #pragma omp simd
@@ -185,9 +194,9 @@ static void output_row(const outpass *P, int y)
             float f1 = bgr[x] ? 1.0f : eaw_demod_factor(g1);
             float f2 = bgr[x] ? 1.0f : eaw_demod_factor(g2);
             float v0 = r0[x] * f0, v1 = r1[x] * f1, v2 = r2[x] * f2;
-            d0[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv0 : v0;
-            d1[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv1 : v1;
-            d2[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv2 : v2;
+            d0[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv0 : sat_f(v0);
+            d1[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv1 : sat_f(v1);
+            d2[x] = fxr[x] | (!(vr[x] > 0) & !dn[x]) ? cv2 : sat_f(v2);
         }
     }
 }
@@ -297,20 +306,27 @@ static int clamp_fireflies(float *const c[3], float *va, float *lum, const float
                            long long *nclamped)
 {
     static const float k5[5] = {1.0f / 16, 4.0f / 16, 6.0f / 16, 4.0f / 16, 1.0f / 16};
-    const float own = (6.0f / 16) * (6.0f / 16);
     const size_t n = (size_t)w * (size_t)h;
+    const size_t B = (size_t)w + 4; /* a row buffer with two pads at each end */
     long long nc = 0;
     int nomem = 0;
 #pragma omp parallel num_threads(threads) reduction(+ : nc) reduction(| : nomem)
     {
-        float *buf = calloc(5 * (size_t)(w + 4), sizeof *buf);
+        /* vl, vv, vo: the other rows' column sums; cl, cv, co: the pixel's own row; then den's
+         * scratch (2 w + 2). */
+        float *buf = calloc(8 * B, sizeof *buf);
         nomem = buf == NULL;
-        float *vl = buf, *vv = buf ? buf + (w + 4) : NULL, *vo = buf ? buf + 2 * (w + 4) : NULL;
+        float *vl = buf, *vv = buf ? buf + B : NULL, *vo = buf ? buf + 2 * B : NULL;
+        float *cl = buf ? buf + 5 * B : NULL, *cv = buf ? buf + 6 * B : NULL,
+              *co = buf ? buf + 7 * B : NULL;
 #pragma omp for schedule(static)
         for (int y = 0; y < h; y++) {
             if (!buf) continue;
-            eaw_auto_den_row(ok, w, h, y, buf + 3 * (w + 4), den);
-            /* Down the columns (the pads at both ends stay 0). */
+            eaw_auto_den_row(ok, w, h, y, buf + 3 * B, den);
+            /* Down the columns, the pixel's own row apart (the pads at both ends stay 0): the
+             * neighbours' sums are taken without the pixel itself, not as the whole window's
+             * minus its own share, which a firefly of 1e19 cancels to rounding noise (its bound
+             * then came out at 1e11, or negative, and it was not clamped). */
             for (int x = 0; x < w; x++)
                 vl[x + 2] = vv[x + 2] = vo[x + 2] = 0;
             for (int j = -2; j <= 2; j++) {
@@ -319,36 +335,51 @@ static int clamp_fireflies(float *const c[3], float *va, float *lum, const float
                 const float g = k5[j + 2];
                 const float *c0 = c[0] + o, *c1 = c[1] + o, *c2 = c[2] + o, *okr = ok + o,
                             *var = va + o;
-                float *pl = vl + 2, *pv = vv + 2, *po = vo + 2;
+                float *pl = (j ? vl : cl) + 2, *pv = (j ? vv : cv) + 2, *po = (j ? vo : co) + 2;
+                if (j) {
 #pragma omp simd
-                for (int x = 0; x < w; x++) {
-                    float q = okr[x] > 0 ? 1.0f : 0.0f;
-                    pl[x] += g * q * eaw_luma(c0[x], c1[x], c2[x]);
-                    pv[x] += g * var[x];
-                    po[x] += g * q;
+                    for (int x = 0; x < w; x++) {
+                        float q = okr[x] > 0 ? 1.0f : 0.0f;
+                        pl[x] += g * q * eaw_luma(c0[x], c1[x], c2[x]);
+                        pv[x] += g * var[x];
+                        po[x] += g * q;
+                    }
+                } else {
+#pragma omp simd
+                    for (int x = 0; x < w; x++) {
+                        float q = okr[x] > 0 ? 1.0f : 0.0f;
+                        pl[x] = q * eaw_luma(c0[x], c1[x], c2[x]);
+                        pv[x] = var[x];
+                        po[x] = q;
+                    }
                 }
             }
             /* Along the row, and the bound (selects, so that the loop vectorises). */
             const size_t o = (size_t)y * w;
-            const float *c0 = c[0] + o, *c1 = c[1] + o, *c2 = c[2] + o, *okr = ok + o,
-                        *var = va + o;
+            const float *c0 = c[0] + o, *c1 = c[1] + o, *c2 = c[2] + o, *okr = ok + o;
             float *fr = fac + o;
+            const float g0 = k5[2];
 #pragma omp simd
             for (int x = 0; x < w; x++) {
                 const float sl = k5[0] * vl[x] + k5[1] * vl[x + 1] + k5[2] * vl[x + 2] +
-                                 k5[3] * vl[x + 3] + k5[4] * vl[x + 4];
+                                 k5[3] * vl[x + 3] + k5[4] * vl[x + 4] +
+                                 g0 * (k5[0] * cl[x] + k5[1] * cl[x + 1] + k5[3] * cl[x + 3] +
+                                       k5[4] * cl[x + 4]);
                 const float sv = k5[0] * vv[x] + k5[1] * vv[x + 1] + k5[2] * vv[x + 2] +
-                                 k5[3] * vv[x + 3] + k5[4] * vv[x + 4];
-                const float so = k5[0] * vo[x] + k5[1] * vo[x + 1] + k5[2] * vo[x + 2] +
-                                 k5[3] * vo[x + 3] + k5[4] * vo[x + 4];
-                const float dn = so - own; /* the neighbours' weight */
+                                 k5[3] * vv[x + 3] + k5[4] * vv[x + 4] +
+                                 g0 * (k5[0] * cv[x] + k5[1] * cv[x + 1] + k5[3] * cv[x + 3] +
+                                       k5[4] * cv[x + 4]);
+                const float dn = k5[0] * vo[x] + k5[1] * vo[x + 1] + k5[2] * vo[x + 2] +
+                                 k5[3] * vo[x + 3] + k5[4] * vo[x + 4] +
+                                 g0 * (k5[0] * co[x] + k5[1] * co[x + 1] + k5[3] * co[x + 3] +
+                                       k5[4] * co[x + 4]); /* the neighbours' weight */
                 const int use = (okr[x] > 0) & (dn > 1.0f / 32);
                 const float d = use ? dn : 1.0f;
                 const float lp = eaw_luma(c0[x], c1[x], c2[x]);
-                const float mean = (sl - own * lp) / d, vn = (sv - own * var[x]) / d;
+                const float mean = sl / d, vn = sv / d;
                 const float bound = mean + k * sqrtf(vn > 0 ? vn : 0.0f);
-                const int cl = use & (lp > bound) & (bound > 0);
-                fr[x] = cl ? bound / (cl ? lp : 1.0f) : 1.0f;
+                const int cl_ = use & (lp > bound) & (bound > 0);
+                fr[x] = cl_ ? bound / (cl_ ? lp : 1.0f) : 1.0f;
             }
         }
 #pragma omp for schedule(static)
@@ -483,17 +514,25 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
                 bgr[x] = (unsigned char)b;
                 const float eps = EAW_AUTO_ALBEDO_EPS;
                 int black = !(a0r[x] >= eps) & !(a1r[x] >= eps) & !(a2r[x] >= eps);
-                int fx = b | !gf | (cf & black & useb);
-                int vd = (fx == 0) & cf;
+                /* An albedo that is not finite says nothing of the texture (and Inf times the
+                 * filtered illumination would be Inf or NaN): the pixel keeps its colour. */
+                int af = finite_f(a0r[x]) & finite_f(a1r[x]) & finite_f(a2r[x]);
                 float a0 = b ? 1.0f : eaw_demod_factor(a0r[x]);
                 float a1 = b ? 1.0f : eaw_demod_factor(a1r[x]);
                 float a2 = b ? 1.0f : eaw_demod_factor(a2r[x]);
                 float e0 = finite_f(e0r[x]) ? e0r[x] : 0.0f;
                 float e1 = finite_f(e1r[x]) ? e1r[x] : 0.0f;
                 float e2 = finite_f(e2r[x]) ? e2r[x] : 0.0f;
-                float c0 = vd ? (c0r[x] - e0) / a0 : 0.0f;
-                float c1 = vd ? (c1r[x] - e1) / a1 : 0.0f;
-                float c2 = vd ? (c2r[x] - e2) / a2 : 0.0f;
+                float q0 = (c0r[x] - e0) / a0, q1 = (c1r[x] - e1) / a1, q2 = (c2r[x] - e2) / a2;
+                /* A finite colour whose illumination overflows (1e37 over an albedo of 0.02,
+                 * FLT_MAX minus a negative emission) keeps its colour too: an Inf neighbour
+                 * would turn every sum it enters into NaN. */
+                int df = finite_f(q0) & finite_f(q1) & finite_f(q2);
+                int fx = b | !gf | (cf & black & useb) | (cf & useb & !af) | (cf & !df);
+                int vd = (fx == 0) & cf;
+                float c0 = vd ? q0 : 0.0f;
+                float c1 = vd ? q1 : 0.0f;
+                float c2 = vd ? q2 : 0.0f;
                 float l = eaw_luma(c0, c1, c2);
                 fxr[x] = (unsigned char)fx;
                 vr[x] = vd ? 1.0f : 0.0f;
@@ -516,6 +555,7 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
                     float a2 = b ? 1.0f : eaw_demod_factor(r2);
                     float lf = eaw_luma(a0, a1, a2), v = fvr[x];
                     float q = v / (lf * lf);
+                    q = q < EAW_AUTO_VAR_MAX ? q : EAW_AUTO_VAR_MAX;
                     var[x] = ((vr[x] > 0) & finite_f(v) & (v > 0)) ? q : 0.0f;
                 }
             }

@@ -130,7 +130,8 @@ moments_block(const float *lum, const float *valid, const float *const normal[3]
         float is = 1.0f / (0.25f + su[i]), r = s1[i] * is;
         float gi = (su[i] * su[i] + su2[i]) * is * is;
         const int ok = vc[i] != 0;
-        r2[o + i] = ok ? r * r : 0.0f;
+        const float rr = r * r; /* Inf or NaN fail the test: saturated */
+        r2[o + i] = ok ? (rr < EAW_AUTO_VAR_MAX ? rr : EAW_AUTO_VAR_MAX) : 0.0f;
         g[o + i] = ok ? gi : 0.0f;
     }
 }
