@@ -33,7 +33,10 @@ typedef struct eaw_aov_ref {
 
 typedef struct eaw_aov_map {
     eaw_aov_ref aov[EAW_AOV_COUNT];
-    char layer[128]; /* the view layer used, "" for single-layer files */
+    char layer[128];  /* the view layer used, "" for single-layer files */
+    char prefix[128]; /* what precedes Pass.Chan in the colour's part: the layer, or "" when
+                         the part stands for the layer (its name) or the file has none */
+    char left_out[EAW_AOV_COUNT][160]; /* found only as UINT channels, so absent: their names */
 } eaw_aov_map;
 
 /* Explicit choices from the command line; NULL = detect. A pass may be given as "Layer.Pass" or
@@ -47,7 +50,8 @@ const char *eaw_aov_kind_name(eaw_aov_kind kind);
 
 /* Detect every AOV of f. Colour is required: without it, or with several candidate view layers
  * and no --layer, the result is EAW_ERR_CHANNELS and err lists what was found and which option
- * says which one is meant. */
+ * says which one is meant. UINT colour is an error; an AOV found only as UINT channels is left
+ * out (absent, named in map->left_out). */
 eaw_result eaw_aov_detect(const eaw_exr *f, const eaw_aov_overrides *ov, eaw_aov_map *map,
                           char *err, size_t errlen);
 
@@ -60,6 +64,9 @@ eaw_result eaw_aov_detect_one(const eaw_exr *f, eaw_aov_kind kind, const char *p
  * in layer of f; 1 and ref filled when found, else 0. For Blender's light and colour passes. */
 int eaw_aov_find_rgb(const eaw_exr *f, const char *layer, const char *const names[],
                      eaw_aov_ref *ref);
+
+/* One warning per AOV left out of map because its channels are UINT (map->left_out). */
+void eaw_aov_warn(FILE *out, const char *path, const eaw_aov_map *map);
 
 /* --list: the parts, their passes and channel types, then the mapping. */
 void eaw_aov_print(FILE *out, const eaw_exr *f, const eaw_aov_map *map);

@@ -204,6 +204,7 @@ static eaw_result load_emission(eaw_denoise_job *j, eaw_exr *in, int part, const
 
 void eaw_denoise_warn(FILE *out, const eaw_denoise_opts *o, const eaw_denoise_stats *st)
 {
+    eaw_aov_warn(out, o->input, &st->map); /* AOVs left out: their channels are UINT */
     /* A --pass-sigma for a pass the file lacks did nothing: said, as the options that would do
      * nothing everywhere are (there a usage error; here it depends on the file). */
     for (int k = 0; o->passes && st->passes.enabled && k < EAW_LIGHT_COUNT; k++)
@@ -343,7 +344,7 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
             char emnm[12][300];
             if ((o->params.mode == EAW_MODE_AUTO || o->passes) &&
                 p == st->map.aov[EAW_AOV_COLOR].part)
-                n = emission_names(in, p, st->map.layer, emnm, names, n);
+                n = emission_names(in, p, st->map.prefix, emnm, names, n);
             if (!n) continue;
             r = eaw_exr_load(in, p, names, n, err, errlen);
             if (r != EAW_OK) goto fail;
@@ -378,7 +379,7 @@ eaw_result eaw_denoise_read(const eaw_denoise_opts *o, eaw_denoise_stats *st,
     *errfile = o->input;
     if (o->params.mode == EAW_MODE_AUTO || o->passes) {
         int found[2] = {0, 0};
-        r = load_emission(j, in, st->map.aov[EAW_AOV_COLOR].part, st->map.layer, found, err,
+        r = load_emission(j, in, st->map.aov[EAW_AOV_COLOR].part, st->map.prefix, found, err,
                           errlen);
         if (r != EAW_OK) goto fail;
         st->passes.has_emit = found[0];
