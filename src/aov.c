@@ -82,16 +82,18 @@ static int aov_part(const eaw_part *p)
     return 0;
 }
 
-/* Whether part p holds a colour pass of its own under no view-layer prefix: Combined.R,G,B (or
- * another colour pass name) or bare R,G,B. */
+/* Whether part p holds a colour pass of its own under no view-layer prefix (Combined.R,G,B or
+ * another colour pass name). Bare R,G,B do not count: a part of bare channels is a pass named
+ * after the part (Nuke's "rgba", a renderer's part per AOV, "diffuse" of R,G,B), whose colour
+ * is the first such part's unless --color names another part. */
 static int part_has_colour(const eaw_part *p)
 {
     char name[256];
     for (int k = 0; color_passes[k]; k++) {
+        if (!color_passes[k][0]) continue;
         int c;
         for (c = 0; c < 3; c++) {
-            snprintf(name, sizeof name, "%s%s%s", color_passes[k], color_passes[k][0] ? "." : "",
-                     rgb[c]);
+            snprintf(name, sizeof name, "%s.%s", color_passes[k], rgb[c]);
             if (eaw_exr_find(p, name) < 0) break;
         }
         if (c == 3) return 1;
@@ -104,8 +106,8 @@ static int part_has_colour(const eaw_part *p)
  * channel's prefix says its layer wherever it is; a part named after an EXR layer (Nuke's and
  * OpenEXR's part per "N", "P" ...) holds a pass, not a view layer. But a part whose channels
  * carry no view-layer prefix (Combined.R in a part "ViewLayer") can only say its layer by its
- * name: so a named part with a colour pass of its own under no prefix is the view layer of that
- * name, and two such parts are two layers that --layer chooses between. */
+ * name: so a named part with a colour pass of its own under no prefix (part_has_colour) is the
+ * view layer of that name, and two such parts are two layers that --layer chooses between. */
 static const char *part_layer(const eaw_exr *f, int part)
 {
     const eaw_part *p = &f->parts[part];

@@ -46,6 +46,10 @@ write(f"{out}/part_layers.exr",
 write(f"{out}/part_layers_aux.exr",
       [("Front", vec("Combined", "RGBA"), ()), ("Back", vec("Combined", "RGBA"), ()),
        ("aux", vec("Normal") + vec("Position"), ())])
+# A part per pass of bare channels (Nuke's rgba, a renderer's part per AOV): not view layers.
+write(f"{out}/part_passes.exr",
+      [("rgba", ["R", "G", "B", "A"], ()), ("diffuse", ["R", "G", "B"], ()),
+       ("N", ["X", "Y", "Z"], ())])
 # UINT where an AOV would be (an ID stored under N), and where the colour would be.
 write(f"{out}/uint_normal.exr", [(None, ["R", "G", "B"] + vec("N"), vec("N"))])
 write(f"{out}/uint_color.exr", [(None, ["R", "G", "B"] + vec("N"), ("R", "G", "B"))])

@@ -91,6 +91,14 @@ expect_msg "2 view layers with colour (Front, Back)"
 expect_exit 0 "$EAWDENOISE" --list part_layers_aux.exr --layer Back
 expect_msg '  color     Combined.R, Combined.G, Combined.B  [part 1]'
 expect_msg '  normal    Normal.X, Normal.Y, Normal.Z  [world space]  [part 2]'
+# A part per pass of bare channels is no view layer: the first part's R,G,B is the colour
+# (as before), --color PART picks another, a part named after an AOV gives it.
+expect_exit 0 "$EAWDENOISE" --list part_passes.exr
+expect_msg 'mapping:'
+expect_msg '  color     R, G, B  [part 0]'
+expect_msg '  normal    X, Y, Z  [world space]  [part 2]'
+expect_exit 0 "$EAWDENOISE" --list part_passes.exr --color diffuse
+expect_msg '  color     R, G, B  [part 1]'
 
 # UINT channels where an AOV would be: left out with a warning, alike in --list and the run.
 expect_exit 0 "$EAWDENOISE" --list uint_normal.exr
