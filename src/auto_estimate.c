@@ -163,6 +163,42 @@ static int tile_caps(const float *r2, const float *g, int width, int height, int
     return nomem ? -1 : 0;
 }
 
+eaw_result eaw_auto_var_cap_aov(float *var, const float *valid, int width, int height, int threads)
+{
+    const int T = EAW_AUTO_VAR_TILE, tw = (width + T - 1) / T, th = (height + T - 1) / T;
+    int nomem = 0;
+#pragma omp parallel num_threads(threads) reduction(| : nomem)
+    {
+        float *buf = malloc((size_t)(T / 2) * (T / 2) * sizeof *buf);
+        nomem = !buf;
+#pragma omp for schedule(dynamic, 4)
+        for (int t = 0; t < tw * th; t++) {
+            if (!buf) continue;
+            size_t m = 0;
+            const int ty = t / tw, tx = t % tw;
+            const int y1 = ty * T + T < height ? ty * T + T : height;
+            const int x1 = tx * T + T < width ? tx * T + T : width;
+            /* The sample as tile_caps takes it: the quantile of 1024 values is close enough
+             * for a cap that sits a factor of 64 above it. */
+            for (int y = ty * T; y < y1; y += 2)
+                for (int x = tx * T; x < x1; x += 2) {
+                    const size_t p = (size_t)y * width + x;
+                    if (valid[p] > 0 && var[p] > 0) buf[m++] = var[p];
+                }
+            if (m < (size_t)T / 4) continue;
+            const size_t k = (size_t)(0.9 * (double)(m - 1) + 0.5);
+            const float c = EAW_AUTO_AOV_VAR_CAP * select_k(buf, m, k);
+            for (int y = ty * T; y < y1; y++) {
+                float *vr = var + (size_t)y * width;
+                for (int x = tx * T; x < x1; x++)
+                    vr[x] = vr[x] < c ? vr[x] : c;
+            }
+        }
+        free(buf);
+    }
+    return nomem ? EAW_ERR_NOMEM : EAW_OK;
+}
+
 eaw_result eaw_auto_var_moments_isa(const float *lum, const float *valid,
                                     const float *const normal[3], const float *const position[3],
                                     const float *ipfoot, int width, int height, int threads,

@@ -641,6 +641,8 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
         } else
             eaw_auto_var_mad(lum, valid, w, h, threads, va);
     }
+    /* A lamp's edge without an emission pass to take it out: see EAW_AUTO_AOV_VAR_CAP. */
+    if (vsrc == 1 && !emi && eaw_auto_var_cap_aov(va, valid, w, h, threads) != EAW_OK) goto nomem;
     /* Noise-free pixels: zero variance all around (only when the variance is measured). A
      * measured noise-free pixel (an emitter, mostly) keeps its value and is nobody's neighbour:
      * next to a noisy surface it would be accepted by that surface's wide luminance tolerance
