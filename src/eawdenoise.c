@@ -411,6 +411,7 @@ static int parse_args(int argc, char **argv, cli *out)
      * so a program built against libeaw keeps the seed's formula unless it asks. */
     o.params.mode = EAW_MODE_AUTO;
     int verbose = 0, quiet = 0, json = 0, list = 0, pass_sigma_given = 0, mode_given = 0;
+    const char *seq_only = NULL; /* the last option given that only a sequence uses */
     /* The first option given that belongs to one mode only, to refuse it in the other. */
     const char *literal_opt = NULL, *auto_opt = NULL;
     int no_skip_given = 0, zip_level_given = 0;
@@ -598,6 +599,7 @@ static int parse_args(int argc, char **argv, cli *out)
             break;
         }
         case OPT_MISSING:
+            seq_only = "--missing";
             if (strcmp(optarg, "error") == 0)
                 out->missing_skip = 0;
             else if (strcmp(optarg, "skip") == 0)
@@ -619,6 +621,7 @@ static int parse_args(int argc, char **argv, cli *out)
             }
             break;
         case OPT_SHARD_MODE:
+            seq_only = "--shard-mode";
             if (strcmp(optarg, "roundrobin") == 0 || strcmp(optarg, "round-robin") == 0)
                 out->shard_block = 0;
             else if (strcmp(optarg, "block") == 0)
@@ -628,6 +631,7 @@ static int parse_args(int argc, char **argv, cli *out)
                                    optarg, abbrev_note(argv, "--shard-mode"));
             break;
         case OPT_PIPELINE_DEPTH:
+            seq_only = "--pipeline-depth";
             if (!parse_int("--pipeline-depth", optarg, 1, 8, &out->depth)) return EXIT_USAGE;
             break;
         case OPT_PREVIEW:
@@ -720,6 +724,18 @@ static int parse_args(int argc, char **argv, cli *out)
         return usage_error("--shard needs a sequence: a frame number in '%s' (####) or "
                            "--frames%s",
                            o.input, "");
+    } else if (seq_only) {
+        /* Options that would do nothing are usage errors (as --zip-level without zip). */
+        return usage_error("%s applies to sequences: '%s' has no frame number (####); drop it",
+                           seq_only, o.input);
+    } else if (!list && eaw_pattern_has_token(output)) {
+        /* One input, a pattern output: the file would be named '####' literally. */
+        return usage_error("the output '%s' has a frame number but the input '%s' has none; "
+                           "give a pattern input (f_####.exr) or a plain output",
+                           output, o.input);
+    } else if (!list && o.preview && eaw_pattern_has_token(o.preview)) {
+        return usage_error("the preview '%s' has a frame number but the input '%s' has none",
+                           o.preview, o.input);
     }
     out->o = o;
     out->verbose = verbose;

@@ -145,6 +145,18 @@ expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --view Filmic &&
 expect_exit 2 "$EAWDENOISE" --list generic.exr --json &&
     expect_msg "eawdenoise: --list prints the channel mapping as text; drop --json; see 'eawdenoise --help'"
 no_output out.exr
+# One input: sequence-only options and a pattern output or preview are usage errors (the output
+# was written as 'o_####.exr' literally; --missing and friends did nothing).
+expect_exit 2 "$EAWDENOISE" generic.exr -o 'o_####.exr' &&
+    expect_msg "eawdenoise: the output 'o_####.exr' has a frame number but the input 'generic.exr' has none; give a pattern input (f_####.exr) or a plain output; see 'eawdenoise --help'"
+no_output 'o_####.exr'
+expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr --preview 'p_####.png' &&
+    expect_msg "the preview 'p_####.png' has a frame number but the input 'generic.exr' has none"
+for opt in "--missing skip" "--pipeline-depth 2" "--shard-mode block"; do
+    expect_exit 2 "$EAWDENOISE" generic.exr -o out.exr $opt &&
+        expect_msg "eawdenoise: ${opt%% *} applies to sequences: 'generic.exr' has no frame number (####); drop it"
+done
+no_output out.exr
 expect_exit 0 "$EAWDENOISE" generic.exr -o zips.exr --zip-level 5 --compression zips -q &&
     ok "--zip-level with zips"
 
