@@ -38,6 +38,48 @@ size_t eaw_default_max_memory(void)
     return (size_t)pages * (size_t)size / 2;
 }
 
+/* Where a write of path lands. Outputs are replaced by renaming a temporary over them: a
+ * symbolic link would itself be replaced by a regular file (farms link outputs to storage), so
+ * the link's target is written instead; a FIFO, device or directory cannot be replaced that way
+ * and is refused (check_paths does it before the input is read). */
+static eaw_result write_target(const char *path, char *buf, size_t len, const char **target,
+                               char *err, size_t errlen)
+{
+    struct stat sb;
+    *target = path;
+    if (lstat(path, &sb) != 0) return EAW_OK; /* a new file */
+    if (S_ISLNK(sb.st_mode)) {
+        char *real = realpath(path, NULL);
+        if (real) {
+            snprintf(buf, len, "%s", real);
+            free(real);
+        } else {
+            /* A dangling link: its target, relative to the link's directory, is created. */
+            char link[4096];
+            ssize_t n = readlink(path, link, sizeof link - 1);
+            if (n < 0) return EAW_OK;
+            link[n] = 0;
+            const char *slash = strrchr(path, '/');
+            int k = link[0] == '/' || !slash
+                        ? snprintf(buf, len, "%s", link)
+                        : snprintf(buf, len, "%.*s%s", (int)(slash - path + 1), path, link);
+            if (k < 0 || (size_t)k >= len) return EAW_OK; /* too long: the link is replaced */
+        }
+        *target = buf;
+        if (stat(buf, &sb) != 0) return EAW_OK;
+    }
+    if (!S_ISREG(sb.st_mode)) {
+        snprintf(err, errlen,
+                 "is not a regular file (%s); outputs are replaced by rename, so give a file name",
+                 S_ISFIFO(sb.st_mode)                         ? "a FIFO"
+                 : S_ISDIR(sb.st_mode)                        ? "a directory"
+                 : S_ISCHR(sb.st_mode) || S_ISBLK(sb.st_mode) ? "a device"
+                                                              : "a special file");
+        return EAW_ERR_IO;
+    }
+    return EAW_OK;
+}
+
 /* Neither -o nor --preview may replace an input, nor each other: the preview is written first,
  * so an output of the same name would replace it without a word. */
 static eaw_result check_paths(const eaw_denoise_opts *o, char *err, size_t errlen,
@@ -63,6 +105,14 @@ static eaw_result check_paths(const eaw_denoise_opts *o, char *err, size_t errle
     if (path[1] && eaw_same_path(o->output, o->preview)) {
         snprintf(err, errlen, "preview would overwrite the output; choose another --preview");
         return EAW_ERR_ARG;
+    }
+    /* A FIFO or directory in the way is found before the input is read (exit 1, as at write). */
+    for (int w = 0; w < 2; w++) {
+        char buf[4096];
+        const char *t;
+        *errfile = path[w];
+        if (path[w] && write_target(path[w], buf, sizeof buf, &t, err, errlen) != EAW_OK)
+            return EAW_ERR_IO;
     }
     *errfile = o->input;
     return EAW_OK;
@@ -470,8 +520,18 @@ eaw_result eaw_denoise_write(eaw_denoise_job *j, char *err, size_t errlen, const
     double t2 = now();
     size_t npix = (size_t)st->width * (size_t)st->height;
     int preview_written = 0;
+    char outbuf[4096], pvbuf[4096];
+    const char *outpath = o->output, *pvpath = o->preview;
+    *errfile = o->output;
+    r = write_target(o->output, outbuf, sizeof outbuf, &outpath, err, errlen);
+    if (r != EAW_OK) return r;
     if (o->preview) {
-        eaw_preview_opts po = {o->preview, o->ocio, o->display, o->view, o->preview_compare};
+        *errfile = o->preview;
+        r = write_target(o->preview, pvbuf, sizeof pvbuf, &pvpath, err, errlen);
+        if (r != EAW_OK) return r;
+    }
+    if (o->preview) {
+        eaw_preview_opts po = {pvpath, o->ocio, o->display, o->view, o->preview_compare};
         *errfile = o->preview;
         r = eaw_preview_write(&po, st->width, st->height, j->frame.color,
                               (const float *const *)j->out, err, errlen);
@@ -536,14 +596,14 @@ eaw_result eaw_denoise_write(eaw_denoise_job *j, char *err, size_t errlen, const
                         .rgb = {j->out[0], j->out[1], j->out[2]},
                         .alpha = alpha,
                         .meta = &j->meta};
-    r = eaw_image_write(o->output, &io, err, errlen);
+    r = eaw_image_write(outpath, &io, err, errlen);
     if (r != EAW_OK) goto done;
     st->t_write = now() - t2;
 
 done:
     /* The preview is written first (before the output's colour space conversion, in place): a
      * failed output takes it back, so that exit 1 leaves no file of this frame behind. */
-    if (r != EAW_OK && preview_written) unlink(o->preview);
+    if (r != EAW_OK && preview_written) unlink(pvpath);
     st->t_total = now() - j->t0;
     if (wparts)
         for (int p = 0; p < nw; p++)
