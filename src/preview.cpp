@@ -2,19 +2,18 @@
 #include "preview.h"
 
 #include "imageio.h"
+#include "oiio_io.h"
 
 #include <OpenColorIO/OpenColorIO.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "metrics.h"
@@ -248,27 +247,22 @@ eaw_result save(const char *path, Canvas &cv, const std::vector<Text> &texts, ch
                      "eawdiff: %s: labels not drawn (OpenImageIO found no font); install "
                      "fonts-dejavu-core\n",
                      path);
-    // Atomic: a temporary next to the target, renamed; named as every atomic write's is
-    // (imageio_tmp.c), so that a killed run's leftover is recognised and removed (tmpfiles.c).
-    char tbuf[4096];
-    if (eaw_image_tmp_path(path, tbuf, sizeof tbuf) != EAW_OK) {
+    // Atomic and durable as every output (oiio_io.cpp): the temporary is named as every atomic
+    // write's (imageio_tmp.c), so that a killed run's leftover is recognised and removed
+    // (tmpfiles.c), and a full disk fails the write instead of leaving a truncated picture.
+    std::vector<unsigned char> px(own.spec().image_bytes());
+    if (!own.get_pixels(own.roi(), OIIO::TypeDesc::UINT8, px.data())) {
+        set_err(errbuf, errlen, "cannot draw the picture: " + own.geterror());
+        return EAW_ERR_NOMEM;
+    }
+    std::string why;
+    eaw_result r =
+        eaw_oiio_write_pixels(path, "png", own.spec(), OIIO::TypeDesc::UINT8, px.data(), why);
+    if (r == EAW_ERR_ARG)
         set_err(errbuf, errlen, "the picture's path is too long");
-        return EAW_ERR_ARG;
-    }
-    std::string tmp(tbuf);
-    if (!own.write(tmp, OIIO::TypeDesc::UINT8, "png")) {
-        std::string e = own.geterror();
-        std::remove(tmp.c_str());
-        set_err(errbuf, errlen, "cannot write the PNG: " + e);
-        return EAW_ERR_IO;
-    }
-    if (std::rename(tmp.c_str(), path) != 0) {
-        std::remove(tmp.c_str());
-        set_err(errbuf, errlen,
-                std::string("cannot rename the PNG into place: ") + std::strerror(errno));
-        return EAW_ERR_IO;
-    }
-    return EAW_OK;
+    else if (r != EAW_OK)
+        set_err(errbuf, errlen, "cannot write the PNG: " + why);
+    return r;
 }
 
 } // namespace
