@@ -1136,6 +1136,12 @@ eaw_result eaw_exr_write(const char *path, const eaw_part *parts, int nparts, co
         if (rv == EXR_ERR_SUCCESS) rv = frv;
     }
     if (rv == EXR_ERR_SUCCESS && st.io_errno) rv = EXR_ERR_WRITE_IO;
+    /* The data is on the disk before the rename: after a crash or a power cut the target's name
+     * holds the old file or the whole new one, never a part (what --skip-existing trusts). */
+    if (rv == EXR_ERR_SUCCESS && fsync(st.fd) != 0) {
+        st.io_errno = errno;
+        rv = EXR_ERR_WRITE_IO;
+    }
     int cerr = close(st.fd);
     if (rv == EXR_ERR_SUCCESS && cerr != 0) {
         st.io_errno = errno;
