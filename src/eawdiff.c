@@ -724,9 +724,14 @@ static int check_geometry(const image *ref, const image *t)
 
 /* The hint after a picture could not be written: the directory only when writing failed (the
  * module that writes pictures may be missing instead, and its message says what to do). */
-static const char *write_hint(eaw_result e)
+/* A hint for a picture that could not be written: the directory's, unless the message already
+ * names another cause (a full disk is not helped by checking the directory). */
+static const char *write_hint(eaw_result e, const char *err)
 {
-    return e == EAW_ERR_IO ? "check the directory exists and is writable" : NULL;
+    if (e != EAW_ERR_IO) return NULL;
+    if (strstr(err, "No space left") || strstr(err, "quota") || strstr(err, "Input/output"))
+        return NULL;
+    return "check the directory exists and is writable";
 }
 
 static int write_pictures(const options *o, const eaw_display *disp, const image *ref,
@@ -751,7 +756,7 @@ static int write_pictures(const options *o, const eaw_display *disp, const image
         eaw_result e = eaw_write_error_map(path, map, rg->w, rg->h, vmax,
                                            "mean |test - ref| over channels", err, sizeof err);
         if (e != EAW_OK)
-            rc = trouble(path, err, write_hint(e));
+            rc = trouble(path, err, write_hint(e, err));
         else
             rc = remember(w, path);
     }
@@ -778,7 +783,7 @@ static int write_pictures(const options *o, const eaw_display *disp, const image
                 eaw_write_montage(path, (const float *const *)rp, (const float *const *)tp, map,
                                   rg->w, rg->h, vmax, labels, err, sizeof err);
             if (e != EAW_OK)
-                rc = trouble(path, err, write_hint(e));
+                rc = trouble(path, err, write_hint(e, err));
             else
                 rc = remember(w, path);
         }

@@ -39,6 +39,9 @@ full_fails 1 full/p.png "$EAWDENOISE" in.exr $D -o p.exr --preview full/p.png
 full_fails 1 full/p.jpg "$EAWDENOISE" in.exr $D -o p2.exr --preview full/p.jpg
 full_fails 2 full/m.png "$EAWDIFF" --montage full/m.png in.exr in2.exr
 full_fails 2 full/d.png "$EAWDIFF" --diff-image full/d.png in.exr in2.exr
+expect_exit 2 "$EAWDIFF" --montage full/m.png in.exr in2.exr
+case $OUT in *"check the directory"*) fail "eawdiff's full-disk message points at the directory: $OUT" ;; esac
+rm -rf full/* full/.[!.]* 2>/dev/null
 # Every frame of a sequence fails on its own and the run goes on (libjpeg ended it at the first).
 expect_exit 1 "$EAWDENOISE" 'f_####.exr' $D -o 'full/o_####.jpg' &&
     expect_msg "full/o_0001.jpg: cannot write: No space left on device" &&
