@@ -771,6 +771,11 @@ static void json_failed(const char *input, const char *output, const char *file,
 #ifndef EAW_CLI_NO_MAIN
 static int run_sequence(const cli *a)
 {
+    /* Without --frames each shard splits the files present when it starts: shards started
+     * while frames are still arriving split different lists (frames missed or done twice). */
+    if (a->shard_given && !a->frames && !a->quiet)
+        fprintf(stderr, PROG ": warning: --shard without --frames splits the frames found at "
+                        "start; give --frames so that every shard splits the same list\n");
     eaw_seq_opts so;
     eaw_seq_opts_default(&so);
     so.frame = a->o;

@@ -39,7 +39,7 @@ refused() {
 refused "eawdenoise: frame 1's output 'x/f_10.exr' would overwrite frame 10's input 'x/f_10.exr'; choose another -o" \
     'x/f_%d.exr' -o 'x/f_%d0.exr'
 refused "eawdenoise: frame 1's output 'x/f_10.exr' would overwrite frame 10's input 'x/f_10.exr'; choose another -o" \
-    'x/f_%d.exr' -o 'x/f_%d0.exr' --shard 1/2
+    'x/f_%d.exr' -o 'x/f_%d0.exr' --shard 1/2 -q
 refused "eawdenoise: frame 1's output 'x/f_10.exr' would overwrite frame 10's input 'x/f_10.exr'; choose another -o" \
     'x/f_%d.exr' -o 'x/f_%d0.exr' --frames 1-5
 refused "eawdenoise: frame 1's output './x/../x/f_10.exr' would overwrite frame 10's input 'x/f_10.exr'; choose another -o" \
