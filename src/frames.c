@@ -243,6 +243,14 @@ static int parse_num(const char **s, long long *out)
 static eaw_result spec_error(const char *spec, const char *at, const char *what, char *err,
                              size_t errlen)
 {
+    /* A number where one was expected failed parse_num only by its size: say that. */
+    const char *c = at + (*at == '-');
+    if (isdigit((unsigned char)*c)) {
+        long long v = 0;
+        while (isdigit((unsigned char)*c) && v <= INT_MAX)
+            v = v * 10 + (*c++ - '0');
+        if (v > INT_MAX) what = "a number beyond 2147483647 in magnitude";
+    }
     snprintf(err, errlen, "--frames: '%s' is not a frame spec: %s at '%s' (" SPEC_FORMS ")", spec,
              what, *at ? at : "the end");
     return EAW_ERR_ARG;

@@ -14,6 +14,8 @@ bad "--frames: '1-x' is not a frame spec: expected the last frame after '-' at '
     'in/in_####.exr' -o 'out/o_####.exr' --frames 1-x
 bad "--frames: '1-10x0' is not a frame spec: expected a non-zero step after 'x'" \
     'in/in_####.exr' -o 'out/o_####.exr' --frames 1-10x0
+bad "--frames: '1-3x99999999999' is not a frame spec: a number beyond 2147483647 in magnitude at '99999999999'" \
+    'in/in_####.exr' -o 'out/o_####.exr' --frames 1-3x99999999999
 bad "--frames: '1-5z' is not a frame spec: unexpected character at 'z'" \
     'in/in_####.exr' -o 'out/o_####.exr' --frames 1-5z
 bad "(forms: 7, 1-240, 1-240x2, 1-240:2, 1-240y2" 'in/in_####.exr' -o 'out/o_####.exr' --frames x
