@@ -78,7 +78,7 @@ static void test_specs(void)
     CHECK(spec_bad("1,", "expected a frame after ','"));
     CHECK(spec_bad("1-5z2", "unexpected character"));
     CHECK(spec_bad("1.5", "unexpected character"));
-    CHECK(spec_bad("99999999999", "expected a frame number"));
+    CHECK(spec_bad("99999999999", "a number beyond 2147483647 in magnitude"));
     CHECK(spec_bad("1-3000000", "more than 1000000 frames"));
     CHECK(spec_bad("1-2000000x2,1", "more than 1000000 frames"));
     /* A big range with a big step is few frames: allowed. */
