@@ -120,6 +120,7 @@ int eaw_exr_uses_libdeflate(void);
 void eaw_exr_use_libdeflate(int on);
 
 /* 1 if name (a path or a base name) is one of eaw_exr_write's temporaries,
+ * ".<key>.eawtmp-<where>-<pid>-<start>-<n>", or of the form of earlier versions,
  * ".<basename>.eawtmp-<pid>-<n>": what a run killed mid-write leaves behind. */
 int eaw_exr_is_temp_name(const char *name);
 

@@ -18,8 +18,8 @@ void eaw_exr_set_err(char *err, size_t errlen, const char *fmt, ...)
 eaw_result eaw_parts_check(const eaw_part *parts, int nparts, char *err, size_t errlen);
 
 /* The temporary that eaw_exr_write writes before renaming over path:
- * "<dir>/.<basename>.eawtmp-<pid>-<n>", n counting up in this process (malloc'd; NULL if out
- * of memory). */
+ * "<dir>/.<key>.eawtmp-<where>-<pid>-<start>-<n>" (eaw_tmp_name, imageio.h), n counting up in
+ * this process (malloc'd; NULL if out of memory). */
 char *eaw_exr_temp_path(const char *path);
 
 /* 1 if path names the same file as the open input (its descriptor src_fd, its src_path):

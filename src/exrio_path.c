@@ -1,6 +1,7 @@
 /* exrio_path.c: file names for atomic EXR writes: temporaries, leftovers, same-file checks. */
 #include "exrio_internal.h"
 #include "imageio.h"
+#include "tmpfiles.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,16 +13,17 @@ static unsigned long tmp_counter;
 
 char *eaw_exr_temp_path(const char *path)
 {
-    /* Next to the target: rename() is atomic only within one file system. */
-    const char *slash = strrchr(path, '/');
-    size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
-    char key[EAW_TMP_KEY_MAX + 1];
-    eaw_tmp_key(slash ? slash + 1 : path, key); /* a long name's is shorter (imageio.h) */
-    size_t tlen = strlen(path) + 64;
+    /* Next to the target: rename() is atomic only within one file system. The name says which
+     * process writes it (imageio.h), so that no other process takes it for its own or for a
+     * dead one's. */
+    size_t tlen = strlen(path) + 16 + EAW_TMP_ID_LEN + 24;
     char *tmp = malloc(tlen);
     if (!tmp) return NULL;
     unsigned long n = __atomic_fetch_add(&tmp_counter, 1, __ATOMIC_RELAXED);
-    snprintf(tmp, tlen, "%.*s.%s.eawtmp-%ld-%lu", (int)dirlen, path, key, (long)getpid(), n);
+    if (eaw_tmp_name(path, n, tmp, tlen) != EAW_OK) {
+        free(tmp);
+        return NULL;
+    }
     return tmp;
 }
 
@@ -43,21 +45,9 @@ int eaw_exr_same_file(const char *path, int src_fd, const char *src_path)
 
 int eaw_exr_is_temp_name(const char *name)
 {
-    /* ".<basename>.eawtmp-<pid>-<n>", as eaw_exr_write names its temporaries */
+    /* ".<key>.eawtmp-<where>-<pid>-<start>-<n>", as eaw_exr_write names its temporaries, or
+     * ".<basename>.eawtmp-<pid>-<n>" as earlier versions did: one parser for both (tmpfiles.c) */
     const char *b = name ? strrchr(name, '/') : NULL;
     b = b ? b + 1 : name;
-    if (!b || b[0] != '.') return 0;
-    const char *t = strstr(b + 1, ".eawtmp-");
-    if (!t || t == b + 1) return 0;
-    t += 8;
-    int digits = 0, dash = 0;
-    for (; *t; t++) {
-        if (*t >= '0' && *t <= '9')
-            digits++;
-        else if (*t == '-' && digits && !dash)
-            dash = 1, digits = 0;
-        else
-            return 0;
-    }
-    return dash && digits > 0;
+    return b && eaw_tmp_parse(b, NULL, 0, NULL);
 }

@@ -60,18 +60,50 @@ typedef struct eaw_image_out {
  * OpenImageIO outputs get them as oiio:ColorSpace / chromaticities metadata. */
 eaw_result eaw_image_write(const char *path, const eaw_image_out *img, char *err, size_t errlen);
 
-/* The temporary name of an atomic write of path: "DIR/.KEY.eawtmp-PID-N" (tmpfiles.h). */
+/* The writer of a temporary, as its name says (tmpfiles.h). where is 16 hex digits of a hash of
+ * the host name, the boot (/proc/sys/kernel/random/boot_id) and the PID and time namespaces
+ * (their inodes under /proc/self/ns): processes on another host or in another container, whose
+ * pid is another process's, are told apart. start is the writer's start time, clock ticks after
+ * boot (/proc/PID/stat field 22; 0 = unknown): a pid reused by a later process is told apart
+ * too. The three make a name no live process shares with another, on any host. A name of the
+ * form of earlier versions (".KEY.eawtmp-PID-N") has where "" and start 0. */
+#define EAW_TMP_ID_LEN 36 /* "WHERE-PID-START": 16 + 1 + 7 (pid_max <= 2^22) + 1 + 11 */
+typedef struct eaw_tmp_id {
+    char where[17];
+    long pid;
+    unsigned long long start;
+} eaw_tmp_id;
+
+enum {
+    EAW_TMP_WHERE_KNOWN = 1, /* boot id and PID namespace were read: where may be compared */
+    EAW_TMP_PROC_OURS = 2    /* /proc is this PID namespace's: other pids' start times readable */
+};
+/* This process's identity (worked out once per process; any thread); returns EAW_TMP_* flags. */
+int eaw_tmp_self(eaw_tmp_id *id);
+/* State ('R', 'S', 'Z', ...) and start time of process pid (0 = this one) from /proc/PID/stat;
+ * 1 if read. */
+int eaw_tmp_proc_stat(long pid, char *state, unsigned long long *start);
+
+/* Temporary number n of an atomic write of path: "DIR/.KEY.eawtmp-WHERE-PID-START-N" (this
+ * process's identity). Every atomic write is named so, each writer counting its own n. */
+eaw_result eaw_tmp_name(const char *path, unsigned long n, char *tmp, size_t len);
+/* The temporary name of an atomic write of path outside exrio.c (n from 1000000 up). */
 eaw_result eaw_image_tmp_path(const char *path, char *tmp, size_t len);
 
 /* The target's part of its temporaries' names (every atomic write's, exrio.c's too): the base
  * name itself up to EAW_TMP_KEY_MAX bytes; a longer one is cut to EAW_TMP_KEY_MAX - 17 bytes
  * and "~" and 16 hex digits of a hash of the whole name are appended, so that the temporary's
- * name (the key, 1 + 8 bytes of ".eawtmp-" and up to 7 + 1 + 10 digits of pid and counter) stays
- * within the 255 bytes a file name may have. */
-#define EAW_TMP_KEY_MAX 228
+ * name (1 + the key + 8 bytes of ".eawtmp-" + EAW_TMP_ID_LEN + 1 + up to 10 digits of the
+ * counter) stays within the 255 bytes a file name may have. */
+#define EAW_TMP_KEY_MAX 199
+/* Earlier versions, whose names had no identity, cut keys at 228 bytes (211 + "~" + 16). */
+#define EAW_TMP_KEY_MAX_OLD 228
 void eaw_tmp_key(const char *base, char key[EAW_TMP_KEY_MAX + 1]);
-/* 1 when key has the shape of a cut key (EAW_TMP_KEY_MAX bytes, "~" before the 16 hex digits):
- * its target can be found only by computing the keys of candidate names. */
+/* The key of base as earlier versions made it (for their leftovers). */
+void eaw_tmp_key_old(const char *base, char key[EAW_TMP_KEY_MAX_OLD + 1]);
+/* 1 when key has the shape of a cut key (EAW_TMP_KEY_MAX bytes, or EAW_TMP_KEY_MAX_OLD, "~"
+ * before the 16 hex digits): its target can be found only by computing the keys of candidate
+ * names. */
 int eaw_tmp_key_is_cut(const char *key);
 
 #ifdef __cplusplus

@@ -49,17 +49,19 @@ mkdir p6
 expect_exit 0 "$EAWDIFF" --diff-image p6/k.png ref.exr noisy.exr && [ -s p6/k.png ] &&
     [ "$(ls -A p6)" = k.png ] && ok "exit 0 keeps the picture" || fail "exit 0"
 
-# A killed run's temporary pictures (named as every atomic write's: tmpfiles.c; pid 999999 is not
-# running) go at the next run into those names; another name's and a live writer's stay.
+# A killed run's temporary pictures (named as every atomic write's: tmpfiles.c, tests/lib.sh
+# tmpname; pid 999999 is not running) go at the next run into those names; another name's and a
+# live writer's stay.
 mkdir p7
-touch p7/.k.png.eawtmp-999999-1000000 p7/.s.2.png.eawtmp-999999-1000003 \
-    p7/.other.png.eawtmp-999999-1000001 "p7/.k.png.eawtmp-$$-1000002"
+t_k=p7/$(tmpname k.png 999999 1000000 1) t_s=p7/$(tmpname s.2.png 999999 1000003 1)
+t_o=p7/$(tmpname other.png 999999 1000001 1) t_live=p7/$(tmpname k.png $$ 1000002)
+touch "$t_k" "$t_s" "$t_o" "$t_live"
 expect_exit 0 "$EAWDIFF" --diff-image p7/k.png ref.exr noisy.exr && [ -s p7/k.png ] &&
-    [ ! -e p7/.k.png.eawtmp-999999-1000000 ] && [ -e p7/.other.png.eawtmp-999999-1000001 ] &&
-    [ -e "p7/.k.png.eawtmp-$$-1000002" ] && ok "stale picture temporary removed, others kept" ||
+    [ ! -e "$t_k" ] && [ -e "$t_o" ] && [ -e "$t_live" ] &&
+    ok "stale picture temporary removed, others kept" ||
     fail "stale temporaries: p7 has $(ls -A p7)"
 expect_exit 0 "$EAWDIFF" --montage p7/s.png ref.exr noisy.exr noisy.exr && [ -s p7/s.2.png ] &&
-    [ ! -e p7/.s.2.png.eawtmp-999999-1000003 ] && ok "numbered picture's stale temporary removed" ||
+    [ ! -e "$t_s" ] && ok "numbered picture's stale temporary removed" ||
     fail "numbered stale temporary: p7 has $(ls -A p7)"
 ls -a p7 | grep -q 'tmp[0-9]' && fail "a temporary of the old naming (.NAME.tmpPID.png) was left"
 finish

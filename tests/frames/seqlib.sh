@@ -45,3 +45,30 @@ same_as_refs() {
 no_temps() {
     if ls -a "$1" | grep -q 'eawtmp'; then fail "temporaries left in $1: $(ls -a "$1" | grep eawtmp | tr '\n' ' ')"; fi
 }
+
+# mkbig FILE: a 960x540 traced frame, whose write takes long enough (a 20 MB multilayer EXR)
+# for a test to catch its temporary on disk; exits 77 when the tracer does not work.
+mkbig() {
+    "$EAWTRACE" --scene box --spp 1 --size 960x540 -q -o "$1" >/dev/null 2>&1 && [ -s "$1" ] ||
+        skip "needs eawtrace for a frame big enough to catch a write in flight"
+}
+
+# wait_temp DIR: waits (up to 60 s) until a temporary is in DIR; 1 if none came.
+wait_temp() {
+    _i=0
+    until ls -a "$1" 2>/dev/null | grep -q eawtmp; do
+        _i=$((_i + 1))
+        [ $_i -lt 6000 ] || return 1
+        sleep 0.01
+    done
+}
+
+# dfl cmd... &: runs cmd as a background job with SIGINT, SIGQUIT and SIGHUP at their default
+# actions (sh's background jobs ignore SIGINT and SIGQUIT, and the program keeps ignored signals
+# ignored). It execs, so that $! is cmd's pid: for background jobs only.
+dfl() {
+    exec $PY -c 'import os, signal, sys
+for s in (signal.SIGINT, signal.SIGQUIT, signal.SIGHUP):
+    signal.signal(s, signal.SIG_DFL)
+os.execv(sys.argv[1], sys.argv[1:])' "$@"
+}

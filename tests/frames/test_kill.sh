@@ -1,7 +1,7 @@
 # test_kill.sh: kill -9 a sequence at random moments, several times, then rerun with
 # --skip-existing until done: the outputs are byte-identical to an uninterrupted run and no
 # partial or temporary file remains. Also SIGTERM/SIGINT (clean stop, exit 128+N, no temporary)
-# and the cleaning of leftovers by their writer's pid.
+# and the cleaning of leftovers by their writer's pid (test_tmp_owner.sh: by host and age).
 . "$ROOT/tests/lib.sh"
 . "$ROOT/tests/frames/seqlib.sh"
 N=24
@@ -75,22 +75,25 @@ no_temps out
 ok "killed $hits times; outputs identical after the reruns"
 
 # Leftovers: removed when their writer is gone and they are this run's frames; kept otherwise.
+# Named as a writer on this host and in this PID namespace names them (tests/lib.sh tmpname).
 sleep 30 & live=$!
 dead=4194400  # above Linux's pid_max (2^22): never a running process
 rm -f out/d_0002.exr out/d_0003.exr
-touch "out/.d_0002.exr.eawtmp-$dead-0" "out/.d_0003.exr.eawtmp-$live-1" \
-    "out/.d_0099.exr.eawtmp-$dead-2" "out/.other.exr.eawtmp-$dead-3"
+t_dead=$(tmpname d_0002.exr $dead 0 1) t_live=$(tmpname d_0003.exr $live 1)
+t_other=$(tmpname d_0099.exr $dead 2 1) t_file=$(tmpname other.exr $dead 3 1)
+touch "out/$t_dead" "out/$t_live" "out/$t_other" "out/$t_file"
 expect_exit 0 "$EAWDENOISE" 'in/in_####.exr' -o 'out/d_####.exr' --frames 2 --skip-existing &&
-    expect_msg "out/.d_0002.exr.eawtmp-$dead-0: removed the temporary of a run that was killed"
-[ -e "out/.d_0002.exr.eawtmp-$dead-0" ] && fail "a dead writer's temporary stayed"
-[ -e "out/.d_0003.exr.eawtmp-$live-1" ] || fail "a running writer's temporary was removed"
-[ -e "out/.d_0099.exr.eawtmp-$dead-2" ] || fail "another run's frame's temporary was removed"
-[ -e "out/.other.exr.eawtmp-$dead-3" ] || fail "another file's temporary was removed"
+    expect_msg "out/$t_dead: removed the temporary of a run that was killed"
+[ -e "out/$t_dead" ] && fail "a dead writer's temporary stayed"
+[ -e "out/$t_live" ] || fail "a running writer's temporary was removed"
+[ -e "out/$t_other" ] || fail "another run's frame's temporary was removed"
+[ -e "out/$t_file" ] || fail "another file's temporary was removed"
 kill $live 2>/dev/null; wait $live 2>/dev/null
-rm -f out/.d_0003.exr.eawtmp-* out/.d_0099.exr.eawtmp-* out/.other.exr.eawtmp-*
+rm -f "out/$t_live" "out/$t_other" "out/$t_file"
 # A single-file run cleans its own target's leftovers too.
-touch "out/.one.exr.eawtmp-$dead-0"
-expect_exit 0 "$EAWDENOISE" in/in_0001.exr -o out/one.exr && [ ! -e "out/.one.exr.eawtmp-$dead-0" ] ||
+t_one=$(tmpname one.exr $dead 0 1)
+touch "out/$t_one"
+expect_exit 0 "$EAWDENOISE" in/in_0001.exr -o out/one.exr && [ ! -e "out/$t_one" ] ||
     fail "single-file run kept its target's leftover"
 rm -f out/one.exr
 "$EAWDENOISE" 'in/in_####.exr' -o 'out/d_####.exr' --frames 1-$N --skip-existing -q

@@ -70,7 +70,7 @@ expect_exit 2 "$EAWDENOISE" 'f_####.exr' -o 'e_####.exr' --preview one.png &&
     expect_msg "eawdenoise: the preview 'one.png' has no frame number, so every frame would overwrite it; use a pattern such as preview_####.png"
 
 # A killed run's temporary preview goes, as outputs' do (tmpfiles.c; pid 999999 is not running).
-touch .lp.png.eawtmp-999999-1000000
+touch "$(tmpname lp.png 999999 1000000 1)"
 expect_exit 0 "$EAWDENOISE" in.exr -o lp.exr --preview lp.png &&
     expect_msg "removed the temporary of a run that was killed" &&
     ! ls -a | grep -q 'lp.png.eawtmp' && ok "stale preview temporary removed"
