@@ -5,6 +5,8 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <pthread.h>
+#include <sched.h>
 #include <signal.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -150,46 +152,125 @@ int eaw_tmp_clean_stale(const char *dir, int (*mine)(const char *path, void *ctx
     return removed;
 }
 
-#define MAX_WATCH 64
-static int watch_fd[MAX_WATCH];
-static dev_t watch_dev[MAX_WATCH];
-static ino_t watch_ino[MAX_WATCH];
-static volatile sig_atomic_t nwatch;
+/* The watched directories, for eaw_tmp_remove_own in a signal handler: an array grown outside
+ * the handler and published with atomic stores (the array, then each new count). A replaced
+ * array is freed once no handler is in eaw_tmp_remove_own (busy counts them), so a handler
+ * never reads freed memory. Paths, not open descriptors: a sequence with a directory per frame
+ * would run out of descriptors (the 64 descriptors before left the 65th directory on). */
+typedef struct watch_set {
+    size_t cap, n;
+    char *path[];
+} watch_set;
+static watch_set *watch;
+static int busy;
+static pthread_mutex_t watch_mu = PTHREAD_MUTEX_INITIALIZER;
+/* (dev, ino) of the watched directories, open addressing: every guarded output and picture
+ * watches its directory (eawdiff's numbered pictures share one), and a sequence thousands. */
+typedef struct seen_dir {
+    dev_t dev;
+    ino_t ino;
+    int used;
+} seen_dir;
+static seen_dir *seen;
+static size_t seen_cap, seen_n;
 static char own_mark[sizeof MARK + EAW_TMP_ID_LEN + 32]; /* ".eawtmp-WHERE-PID-START-" */
 static size_t own_len;
 
+static void wait_idle(void)
+{
+    while (__atomic_load_n(&busy, __ATOMIC_SEQ_CST))
+        sched_yield();
+}
+
+static size_t seen_slot(const seen_dir *v, size_t cap, dev_t dev, ino_t ino)
+{
+    size_t i = (size_t)(((uint64_t)dev * 0x9e3779b97f4a7c15ull) ^ (uint64_t)ino) & (cap - 1);
+    while (v[i].used && (v[i].dev != dev || v[i].ino != ino))
+        i = (i + 1) & (cap - 1);
+    return i;
+}
+
+/* 1 if (dev, ino) was not seen and is now, 0 if seen before, -1 out of memory. */
+static int seen_add(dev_t dev, ino_t ino)
+{
+    if (2 * (seen_n + 1) > seen_cap) {
+        size_t cap = seen_cap ? 2 * seen_cap : 64;
+        seen_dir *v = calloc(cap, sizeof *v);
+        if (!v) return -1;
+        for (size_t i = 0; i < seen_cap; i++)
+            if (seen[i].used) v[seen_slot(v, cap, seen[i].dev, seen[i].ino)] = seen[i];
+        free(seen);
+        seen = v;
+        seen_cap = cap;
+    }
+    size_t i = seen_slot(seen, seen_cap, dev, ino);
+    if (seen[i].used) return 0;
+    seen[i] = (seen_dir){dev, ino, 1};
+    seen_n++;
+    return 1;
+}
+
+/* dir as an absolute path, so that a later chdir does not change what it names (malloc'd). */
+static char *absolute(const char *dir)
+{
+    char cwd[4096];
+    if (dir[0] == '/' || !getcwd(cwd, sizeof cwd)) return strdup(dir);
+    size_t len = strlen(cwd) + strlen(dir) + 2;
+    char *p = malloc(len);
+    if (p) snprintf(p, len, "%s/%s", cwd, dir);
+    return p;
+}
+
 void eaw_tmp_watch_dir(const char *dir)
 {
+    struct stat st;
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) return;
+    pthread_mutex_lock(&watch_mu);
     if (!own_len) {
+        /* Once, before the first directory is published: the handler reads it unlocked. */
         eaw_tmp_id me;
         eaw_tmp_self(&me);
         snprintf(own_mark, sizeof own_mark, "%s%s-%ld-%llu-", MARK, me.where, me.pid, me.start);
         own_len = strlen(own_mark);
     }
-    if (nwatch >= MAX_WATCH) return;
-    int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (fd < 0) return;
-    /* A directory watched already (every guarded output and picture calls this; eawdiff's
-     * numbered pictures share one directory) is not watched twice: one descriptor each. */
-    struct stat st;
-    if (fstat(fd, &st) == 0)
-        for (int i = 0; i < nwatch; i++)
-            if (watch_dev[i] == st.st_dev && watch_ino[i] == st.st_ino) {
-                close(fd);
-                return;
-            }
-    watch_dev[nwatch] = st.st_dev;
-    watch_ino[nwatch] = st.st_ino;
-    watch_fd[nwatch] = fd;
-    nwatch = nwatch + 1;
+    char *p = NULL;
+    if (seen_add(st.st_dev, st.st_ino) != 1 || !(p = absolute(dir))) goto out;
+    watch_set *s = watch;
+    if (!s || s->n == s->cap) {
+        size_t cap = s ? 2 * s->cap : 16;
+        watch_set *ns = malloc(sizeof *ns + cap * sizeof *ns->path);
+        if (!ns) goto out;
+        ns->cap = cap;
+        ns->n = s ? s->n : 0;
+        if (s) memcpy(ns->path, s->path, s->n * sizeof *s->path);
+        __atomic_store_n(&watch, ns, __ATOMIC_SEQ_CST);
+        if (s) {
+            wait_idle();
+            free(s);
+        }
+        s = ns;
+    }
+    s->path[s->n] = p;
+    p = NULL;
+    __atomic_store_n(&s->n, s->n + 1, __ATOMIC_RELEASE);
+out:
+    free(p);
+    pthread_mutex_unlock(&watch_mu);
 }
 
 void eaw_tmp_unwatch_all(void)
 {
-    int n = nwatch;
-    nwatch = 0;
-    for (int i = 0; i < n; i++)
-        close(watch_fd[i]);
+    pthread_mutex_lock(&watch_mu);
+    watch_set *s = watch;
+    __atomic_store_n(&watch, NULL, __ATOMIC_SEQ_CST);
+    wait_idle();
+    for (size_t i = 0; s && i < s->n; i++)
+        free(s->path[i]);
+    free(s);
+    free(seen);
+    seen = NULL;
+    seen_cap = seen_n = 0;
+    pthread_mutex_unlock(&watch_mu);
 }
 
 /* The kernel's record for getdents64 (glibc 2.36 has no getdents64 wrapper in POSIX mode). */
@@ -221,20 +302,27 @@ static int is_own(const char *name)
 
 void eaw_tmp_remove_own(void)
 {
+    int saved = errno;
+    __atomic_add_fetch(&busy, 1, __ATOMIC_SEQ_CST);
+    watch_set *s = __atomic_load_n(&watch, __ATOMIC_SEQ_CST);
+    size_t n = s ? __atomic_load_n(&s->n, __ATOMIC_ACQUIRE) : 0;
     char buf[8192] __attribute__((aligned(8)));
-    for (int w = 0; w < nwatch; w++) {
-        int fd = watch_fd[w];
-        lseek(fd, 0, SEEK_SET);
+    for (size_t w = 0; w < n; w++) {
+        int fd = open(s->path[w], O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+        if (fd < 0) continue;
         for (;;) {
-            long n = syscall(SYS_getdents64, fd, buf, sizeof buf);
-            if (n <= 0) break;
-            for (long off = 0; off < n;) {
+            long got = syscall(SYS_getdents64, fd, buf, sizeof buf);
+            if (got <= 0) break;
+            for (long off = 0; off < got;) {
                 struct dirent64_k *e = (struct dirent64_k *)(buf + off);
                 if (is_own(e->name)) unlinkat(fd, e->name, 0);
                 off += e->reclen;
             }
         }
+        close(fd);
     }
+    __atomic_sub_fetch(&busy, 1, __ATOMIC_SEQ_CST);
+    errno = saved;
 }
 
 /* The leftover's target (its directory as the output spells it, then the key) is the output's:

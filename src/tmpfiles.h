@@ -43,8 +43,9 @@ int eaw_tmp_writer_gone(const eaw_tmp_id *w);
 int eaw_tmp_clean_stale(const char *dir, int (*mine)(const char *path, void *ctx), void *ctx,
                         FILE *log);
 
-/* For a signal handler: opens dir now, so that eaw_tmp_remove_own() can later remove this
- * process's temporaries there with async-signal-safe calls only. At most 64 directories. */
+/* For a signal handler: notes dir now, so that eaw_tmp_remove_own() can later remove this
+ * process's temporaries there with async-signal-safe calls only. Any number of directories;
+ * none is held open. Not from a signal handler. */
 void eaw_tmp_watch_dir(const char *dir);
 void eaw_tmp_unwatch_all(void);
 /* Removes the temporaries named with this process's identity (eaw_tmp_self) in the watched

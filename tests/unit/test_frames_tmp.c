@@ -216,12 +216,12 @@ int main(void)
     touch(dir, own_inside);
     const int fds0 = count_fds();
     eaw_tmp_watch_dir(dir);
-    /* The same directory again, also spelled otherwise: still one descriptor. */
+    /* The same directory again, also spelled otherwise: watched once; no descriptor held. */
     char again[600];
     snprintf(again, sizeof again, "%s/.", dir);
     for (int i = 0; i < 10; i++)
         eaw_tmp_watch_dir(i % 2 ? again : dir);
-    CHECK(count_fds() == fds0 + 1);
+    CHECK(count_fds() == fds0);
     eaw_tmp_remove_own();
     CHECK(!there(dir, own));
     CHECK(there(dir, own_other) && there(dir, own_old) && there(dir, own_inside) &&
