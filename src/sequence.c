@@ -95,17 +95,31 @@ static job *q_pop(queue *q)
     return j;
 }
 
-/* Signals: the first SIGINT/SIGTERM stops the run after the write in flight; a second one
- * removes this process's temporaries and exits at once. */
+/* Signals: the first SIGINT, SIGTERM or SIGHUP (the ssh or tmux session gone) stops the run
+ * after the write in flight; a second one removes this process's temporaries and exits at once.
+ * SIGQUIT removes them and quits at once with its default action (a core dump). */
+static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+#define NSTOP ((int)(sizeof stop_signals / sizeof *stop_signals))
 static volatile sig_atomic_t stop_signal;
 
 static void on_signal(int sig)
 {
+    if (sig == SIGQUIT) {
+        eaw_tmp_remove_own();
+        signal(sig, SIG_DFL);
+        raise(sig);
+        return;
+    }
     if (stop_signal) {
         eaw_tmp_remove_own();
         _exit(128 + sig);
     }
     stop_signal = sig;
+}
+
+static const char *signal_name(int sig)
+{
+    return sig == SIGINT ? "SIGINT" : sig == SIGHUP ? "SIGHUP" : "SIGTERM";
 }
 
 typedef struct run {
@@ -801,17 +815,17 @@ eaw_result eaw_sequence_run(const eaw_seq_opts *o, eaw_seq_summary *sum, char *e
     pthread_mutex_init(&r.mu, NULL);
     pthread_cond_init(&r.cv, NULL);
 
-    struct sigaction sa, old_int, old_term;
+    struct sigaction sa, old_sa[NSTOP];
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
     sa.sa_flags = SA_RESTART;
     sigemptyset(&sa.sa_mask);
     stop_signal = 0;
     /* A signal ignored by whoever started us (nohup, a shell's background job) stays ignored. */
-    sigaction(SIGINT, NULL, &old_int);
-    sigaction(SIGTERM, NULL, &old_term);
-    if (old_int.sa_handler != SIG_IGN) sigaction(SIGINT, &sa, NULL);
-    if (old_term.sa_handler != SIG_IGN) sigaction(SIGTERM, &sa, NULL);
+    for (int i = 0; i < NSTOP; i++) {
+        sigaction(stop_signals[i], NULL, &old_sa[i]);
+        if (old_sa[i].sa_handler != SIG_IGN) sigaction(stop_signals[i], &sa, NULL);
+    }
 
     pthread_t rt, wt;
     int have_r = pthread_create(&rt, NULL, reader, &r) == 0;
@@ -859,8 +873,8 @@ eaw_result eaw_sequence_run(const eaw_seq_opts *o, eaw_seq_summary *sum, char *e
     clear_progress(&r);
 
 restore:
-    sigaction(SIGINT, &old_int, NULL);
-    sigaction(SIGTERM, &old_term, NULL);
+    for (int i = 0; i < NSTOP; i++)
+        sigaction(stop_signals[i], &old_sa[i], NULL);
     /* Frames abandoned mid-way leave no temporary: the writer never started them, and a write
      * in flight ran to its rename. This is the backstop for anything else. */
     eaw_tmp_remove_own();
@@ -875,8 +889,7 @@ restore:
         fprintf(stderr, PROG ": %d frame%s: %d done, %d skipped (existing), %d missing, %d failed",
                 s->total, s->total == 1 ? "" : "s", s->done, s->skipped, s->missing, s->failed);
         if (s->signal)
-            fprintf(stderr, ", %d not done (stopped by %s)", s->abandoned,
-                    s->signal == SIGINT ? "SIGINT" : "SIGTERM");
+            fprintf(stderr, ", %d not done (stopped by %s)", s->abandoned, signal_name(s->signal));
         fprintf(stderr, "; %.2f s", s->seconds);
         if (s->done && s->seconds > 0) fprintf(stderr, ", %.2f frames/s", s->done / s->seconds);
         fputc('\n', stderr);

@@ -345,6 +345,11 @@ int eaw_tmp_same_target(const char *target, const char *path)
     return strcmp(target + td, key) == 0;
 }
 
+/* The signals that end a process by default and that a user or a session sends: SIGHUP when
+ * the ssh or tmux session goes, SIGQUIT (the terminal's quit key), whose core dump comes after
+ * the removal. */
+static const int guarded[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+
 static void guard_handler(int sig)
 {
     eaw_tmp_remove_own();
@@ -367,9 +372,9 @@ void eaw_tmp_guard(const char *path, FILE *log)
     sa.sa_handler = guard_handler;
     sigemptyset(&sa.sa_mask);
     struct sigaction old;
-    for (int i = 0; i < 2; i++) {
-        int sig = i ? SIGTERM : SIGINT;
-        /* A signal ignored by whoever started us stays ignored. */
-        if (sigaction(sig, NULL, &old) == 0 && old.sa_handler != SIG_IGN) sigaction(sig, &sa, NULL);
+    for (size_t i = 0; i < sizeof guarded / sizeof *guarded; i++) {
+        /* A signal ignored by whoever started us (nohup) stays ignored. */
+        if (sigaction(guarded[i], NULL, &old) == 0 && old.sa_handler != SIG_IGN)
+            sigaction(guarded[i], &sa, NULL);
     }
 }

@@ -53,7 +53,8 @@ void eaw_tmp_unwatch_all(void);
 void eaw_tmp_remove_own(void);
 
 /* For one write to path: removes the leftovers of killed runs for path, and until the process
- * ends makes SIGINT and SIGTERM remove this process's temporaries before they end it. */
+ * ends makes SIGINT, SIGTERM, SIGHUP and SIGQUIT remove this process's temporaries before they
+ * take their default action (SIGQUIT's dumps core). */
 void eaw_tmp_guard(const char *path, FILE *log);
 
 #ifdef __cplusplus
