@@ -15,6 +15,7 @@
 #include "json.h"
 #include "planes.h"
 #include "preview_out.h"
+#include "tmpfiles.h"
 
 static double now(void)
 {
@@ -66,6 +67,11 @@ static eaw_result write_target(const char *path, char *buf, size_t len, const ch
             if (k < 0 || (size_t)k >= len) return EAW_OK; /* too long: the link is replaced */
         }
         *target = buf;
+        /* The temporary goes beside the target: a signal must find it there too. */
+        char dir[4096];
+        const char *slash = strrchr(buf, '/');
+        snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - buf) : 1, slash ? buf : ".");
+        eaw_tmp_watch_dir(dir[0] ? dir : "/");
         if (stat(buf, &sb) != 0) return EAW_OK;
     }
     if (!S_ISREG(sb.st_mode)) {

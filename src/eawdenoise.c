@@ -106,7 +106,7 @@ static void usage(FILE *out)
           "  -V, --version            version\n"
           "\n"
           "Exit status: 0 done, 1 an input or frame failed, 2 usage error, 128+N stopped by\n"
-          "signal N (SIGINT, SIGTERM). See eawdenoise(1).\n",
+          "signal N (SIGINT, SIGTERM, SIGHUP). See eawdenoise(1).\n",
           out);
 }
 
@@ -775,7 +775,7 @@ static int run_sequence(const cli *a)
      * while frames are still arriving split different lists (frames missed or done twice). */
     if (a->shard_given && !a->frames && !a->quiet)
         fprintf(stderr, PROG ": warning: --shard without --frames splits the frames found at "
-                        "start; give --frames so that every shard splits the same list\n");
+                             "start; give --frames so that every shard splits the same list\n");
     eaw_seq_opts so;
     eaw_seq_opts_default(&so);
     so.frame = a->o;

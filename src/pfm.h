@@ -20,7 +20,7 @@ eaw_result eaw_pfm_read(const char *path, size_t max_bytes, int *width, int *hei
                         float *planes[3], char *err, size_t errlen);
 
 /* Writes nch (1 or 3) planar, top-row-first planes as a little-endian PFM (scale -1.0),
- * atomically: a temporary next to path (".NAME.eawtmp-PID-N", see tmpfiles.h), renamed when
+ * atomically: a temporary next to path (".KEY.eawtmp-WHERE-PID-START-N", see tmpfiles.h), renamed when
  * complete. */
 eaw_result eaw_pfm_write(const char *path, int width, int height, int nch,
                          const float *const planes[], char *err, size_t errlen);

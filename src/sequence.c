@@ -907,9 +907,10 @@ restore:
                s->total, s->done, s->skipped, s->missing, s->failed, s->abandoned);
         for (size_t i = 0; i < r.nfailed_frames; i++)
             printf("%s%d", i ? ", " : "", r.failed_frames[i]);
-        printf("], \"signal\": %s, \"seconds\": ", s->signal == SIGINT ? "\"SIGINT\""
-                                                   : s->signal         ? "\"SIGTERM\""
-                                                                       : "null");
+        if (s->signal)
+            printf("], \"signal\": \"%s\", \"seconds\": ", signal_name(s->signal));
+        else
+            fputs("], \"signal\": null, \"seconds\": ", stdout);
         eaw_json_num(stdout, s->seconds);
         fputs(", \"frames_per_second\": ", stdout);
         eaw_json_num(stdout, s->seconds > 0 ? s->done / s->seconds : 0);

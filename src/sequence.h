@@ -28,7 +28,7 @@ void eaw_seq_opts_default(eaw_seq_opts *o);
 typedef struct eaw_seq_summary {
     int total, done, skipped, missing, failed, abandoned;
     double seconds;
-    int signal; /* the SIGINT/SIGTERM that stopped the run, or 0 */
+    int signal; /* the SIGINT/SIGTERM/SIGHUP that stopped the run, or 0 */
 } eaw_seq_summary;
 
 /* Runs the sequence; per-frame lines and the summary go to stderr, --json objects to stdout.

@@ -38,6 +38,11 @@ if one HUP 129 "$EAWDENOISE" 'in/b_####.exr' -o 'out/d_####.exr' --frames 1-3; t
     cmp -s out/d_0001.exr ref.exr && [ ! -e out/d_0003.exr ] && ok "sequence, SIGHUP: stopped after the write in flight, exit 129" ||
         fail "sequence, SIGHUP: outputs $(ls out)"
 fi
+# --json's summary names the signal.
+if one HUP 129 /bin/sh -c "exec \"$EAWDENOISE\" 'in/b_####.exr' -o 'out/d_####.exr' --frames 1-3 --json >hup.json"; then
+    grep -q '"signal": "SIGHUP"' hup.json && ok "--json summary: signal SIGHUP" ||
+        fail "--json summary after SIGHUP: $(tail -n 1 hup.json)"
+fi
 one QUIT 131 "$EAWDENOISE" 'in/b_####.exr' -o 'out/d_####.exr' --frames 1-3 &&
     ok "sequence, SIGQUIT: no temporary, exit 131"
 # A SIGHUP ignored by whoever started the run (nohup) stays ignored.
