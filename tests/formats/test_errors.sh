@@ -62,5 +62,5 @@ expect_exit 1 "$EAWDENOISE" s_c.tif --max-memory 1K -o o.exr &&
     expect_msg "eawdenoise: s_c.tif: the image needs more memory than --max-memory allows"
 # A directory where the PFM output should go.
 mkdir d.pfm
-expect_exit 1 "$EAWDENOISE" s_c.pfm -o d.pfm && expect_msg "eawdenoise: d.pfm: cannot write the PFM: Is a directory"
+expect_exit 1 "$EAWDENOISE" s_c.pfm -o d.pfm && expect_msg "eawdenoise: d.pfm: is not a regular file (a directory); outputs are replaced by rename"
 finish
