@@ -44,10 +44,10 @@ extern "C" {
  * -1.3%. */
 #define EAW_AUTO_LEVEL_TAU 1.0
 
-/* Rec. 709 luminance, the ℓ of the variance-guided weight, saturated at ±EAW_AUTO_LUMA_MAX: the
- * weights take differences of two luminances and squares of those times α, and colours near
- * FLT_MAX would make them Inf - Inf = NaN (a constant FLT_MAX image turned all NaN). Finite
- * colour up to FLT_MAX / 4 is unchanged by the bound. */
+/* Rec. 709 luminance, the ℓ of the variance-guided weight. Illumination beyond
+ * ±EAW_AUTO_LUMA_MAX is not filtered (the pixel keeps its colour, auto_filter.h), so the level
+ * kernel's luminances and their differences stay finite; the set-up loops also meet raw colour,
+ * and there the result is saturated at the bound (a constant FLT_MAX image's overflowed). */
 #define EAW_AUTO_LUMA_MAX 8.5e37f
 /* The largest luminance variance auto mode holds (a deviation of 7.7e17): every variance (the
  * AOV's, each estimate, and so every propagated one) is saturated there, so that the 5x5 sums

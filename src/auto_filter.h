@@ -524,10 +524,13 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
                 float e1 = finite_f(e1r[x]) ? e1r[x] : 0.0f;
                 float e2 = finite_f(e2r[x]) ? e2r[x] : 0.0f;
                 float q0 = (c0r[x] - e0) / a0, q1 = (c1r[x] - e1) / a1, q2 = (c2r[x] - e2) / a2;
-                /* A finite colour whose illumination overflows (1e37 over an albedo of 0.02,
-                 * FLT_MAX minus a negative emission) keeps its colour too: an Inf neighbour
-                 * would turn every sum it enters into NaN. */
-                int df = finite_f(q0) & finite_f(q1) & finite_f(q2);
+                /* A finite colour whose illumination is beyond +-EAW_AUTO_LUMA_MAX (1e37 over an
+                 * albedo of 0.02 overflows; FLT_MAX minus a negative emission) keeps its colour
+                 * too: then every luminance, difference of two, weighted mean and level output
+                 * of the kernel stays finite without a test there (an Inf neighbour turned every
+                 * sum it entered into NaN, a constant FLT_MAX image's luminance overflowed). */
+                const float M = EAW_AUTO_LUMA_MAX;
+                int df = (q0 <= M) & (q0 >= -M) & (q1 <= M) & (q1 >= -M) & (q2 <= M) & (q2 >= -M);
                 int fx = b | !gf | (cf & black & useb) | (cf & useb & !af) | (cf & !df);
                 int vd = (fx == 0) & cf;
                 float c0 = vd ? q0 : 0.0f;

@@ -107,7 +107,6 @@ void eaw_auto_var_smooth_row(const float *var, const unsigned char *den, int w, 
  */
 #include <string.h>
 
-#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -244,11 +243,9 @@ static ALWAYS_INLINE vf ak_dist3(const vf g[3], const vf q[3])
     return V_FMA(dc, dc, V_FMA(db, db, da * da));
 }
 
-/* Saturated as eaw_luma (auto.h): the difference of two stays finite. */
 static ALWAYS_INLINE vf ak_lum(const vf c[3])
 {
-    const vf l = V_FMA(V_SET1(0.0722f), c[2], V_FMA(V_SET1(0.7152f), c[1], V_SET1(0.2126f) * c[0]));
-    return V_MAX(V_SET1(-EAW_AUTO_LUMA_MAX), -V_MAX(V_SET1(-EAW_AUTO_LUMA_MAX), -l));
+    return V_FMA(V_SET1(0.0722f), c[2], V_FMA(V_SET1(0.7152f), c[1], V_SET1(0.2126f) * c[0]));
 }
 
 /* The 12 forward offsets (dy > 0, or dy = 0 and dx > 0), as in atrous_kernel.h. */
@@ -401,14 +398,9 @@ static ALWAYS_INLINE void ak_finish(const akrow *R, akctr *C, long long x0, long
     const long long o = R->yo;
     const vf off = V_SET1(1.0f) - ak_okbit(C->a);
     const vf inv = V_SET1(1.0f) / (C->sw + off);
-    /* A weighted mean of values near FLT_MAX can round past it: saturated, since an Inf in the
-     * next level's input would meet a weight of 0 there (0 Inf = NaN). */
-    const vf big = V_SET1(FLT_MAX);
     AK_UNROLL3
-    for (int ch = 0; ch < 3; ch++) {
-        const vf m = V_MAX(-big, -V_MAX(-big, -(C->s[ch] * inv)));
-        ak_store(L->o[ch] + o + x0, V_FMA(off, AK_LD(L->c[ch], o, x0, part), m), nl);
-    }
+    for (int ch = 0; ch < 3; ch++)
+        ak_store(L->o[ch] + o + x0, V_FMA(off, AK_LD(L->c[ch], o, x0, part), C->s[ch] * inv), nl);
     if (wv)
         ak_store(L->ovar + o + x0, V_FMA(off, AK_LD(L->var, o, x0, part), C->sv * (inv * inv)), nl);
 }
