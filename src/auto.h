@@ -94,16 +94,17 @@ eaw_result eaw_auto_var_moments_isa(const float *lum, const float *valid,
                                     const float *ipfoot, int width, int height, int threads,
                                     eaw_isa isa, float *var, float *scratch);
 
-/* A variance AOV without an emission pass is capped per EAW_AUTO_VAR_TILE tile at this many
- * times the 0.9 quantile of its positive values there (pixels at even x and y, ok ones only; no
- * cap where a tile has fewer than EAW_AUTO_VAR_TILE / 4 of them). A pixel half on a lamp has a
- * sample variance of 10 to 13 where the ceiling beside it has 0.004; with the lamp's light left
- * in the colour (no Emit to take out) that variance widened the luminance tolerance between the
- * two, and the lamp's edge and the ceiling blended: box 4 spp without Emit 0.0449 against
- * 0.00218 with it. Capped: 0.00246 (16 spp 0.00241 -> 0.00135); over the five tracer scenes
- * without Emit at 1, 4 and 16 spp the rest moves by -4% (glossy 4 spp) to +8% (sky 16 spp),
- * and the bench's cases, which have Emit, are not capped (with a cap of 32 their geometric
- * means at 4 and 16 spp were 0.4% worse). */
+/* A variance AOV without emission to take out (no Emit/Env pass, or one that is 0 at every
+ * filtered pixel) is capped per EAW_AUTO_VAR_TILE tile at this many times the 0.9 quantile of its
+ * positive values there (pixels at even x and y, ok ones only; no cap where a tile has fewer
+ * than EAW_AUTO_VAR_TILE / 4 of them). A pixel half on a lamp has a sample variance of 10 to 13
+ * where the ceiling beside it has 0.004; with the lamp's light left in the colour (no Emit to
+ * take out) that variance widened the luminance tolerance between the two, and the lamp's edge
+ * and the ceiling blended: box 4 spp without Emit 0.0449 against 0.00218 with it. Capped:
+ * 0.00246 (16 spp 0.00241 -> 0.00135); over the five tracer scenes without Emit and Env at 1, 4
+ * and 16 spp the rest moves by -4% (glossy 4 spp) to +8% (sky 16 spp). On the bench, shadows
+ * and glossy (Emit and Env all 0) are capped: glossy 4 spp 0.0376 -> 0.0362, 16 spp 0.0157 ->
+ * 0.0154, shadows unchanged; box (Emit), atrium and sky (Env) are not. */
 #define EAW_AUTO_AOV_VAR_CAP 64.0f
 /* Applies that cap to var[] in place (EAW_ERR_NOMEM if its scratch cannot be allocated). */
 eaw_result eaw_auto_var_cap_aov(float *var, const float *valid, int width, int height, int threads);

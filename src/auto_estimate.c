@@ -123,10 +123,30 @@ eaw_result eaw_auto_var_moments(const float *lum, const float *valid, const floa
  * it; its upper tail is the part an edge or a highlight fills first. */
 #define CHI2_1_Q90 2.7055435
 
+/* The 0.9 quantile of num / den over tile (tx, ty)'s pixels at even x and y with den > 0 (and
+ * num > 0 when pos), through buf ((EAW_AUTO_VAR_TILE / 2)^2 floats); +inf where fewer than
+ * EAW_AUTO_VAR_TILE / 4 pixels qualify. Every other pixel of every other row: the selection was
+ * a third of the estimator's time at 1080p with all of them. For Gaussian noise 1024 samples
+ * give the 0.9 quantile to 5.5% (one standard error, sqrt(0.9 0.1 / m) / f(q) with f the
+ * chi-square(1) density there; 2.8% with all 4096), well inside the caps' factors. */
+static float tile_q90(const float *num, const float *den, int pos, int width, int height, int tx,
+                      int ty, float *buf)
+{
+    const int T = EAW_AUTO_VAR_TILE;
+    size_t m = 0;
+    for (int y = ty * T; y < ty * T + T && y < height; y += 2)
+        for (int x = tx * T; x < tx * T + T && x < width; x += 2) {
+            size_t p = (size_t)y * width + x;
+            if (den[p] > 0 && (!pos || num[p] > 0)) buf[m++] = num[p] / den[p];
+        }
+    if (m < (size_t)T / 4) return INFINITY;
+    /* Selection reorders buf; the k-th smallest is the same whatever the order. */
+    return select_k(buf, m, (size_t)(0.9 * (double)(m - 1) + 0.5));
+}
+
 /* Per tile of EAW_AUTO_VAR_TILE^2 pixels: EAW_AUTO_VAR_CAP times the Gaussian-equivalent
- * variance of the 0.9 quantile of r2 / g over the tile's pixels at even x and y with g > 0, or
- * +inf where it has fewer than EAW_AUTO_VAR_TILE / 4 of them. Returns 0, or -1 when out of
- * memory. */
+ * variance of the 0.9 quantile of r2 / g over the tile (tile_q90), or +inf. Returns 0, or -1
+ * when out of memory. */
 static int tile_caps(const float *r2, const float *g, int width, int height, int threads,
                      float *cap)
 {
@@ -139,24 +159,8 @@ static int tile_caps(const float *r2, const float *g, int width, int height, int
 #pragma omp for schedule(dynamic, 4)
         for (int t = 0; t < tw * th; t++) {
             if (!buf) continue;
-            size_t m = 0;
-            const int ty = t / tw, tx = t % tw;
-            /* Every other pixel of every other row: the selection was a third of the
-             * estimator's time at 1080p with all of them. For Gaussian noise 1024 samples give
-             * the 0.9 quantile to 5.5% (one standard error, sqrt(0.9 0.1 / m) / f(q) with f the
-             * chi-square(1) density there; 2.8% with all 4096), well inside the cap's factor. */
-            for (int y = ty * T; y < ty * T + T && y < height; y += 2)
-                for (int x = tx * T; x < tx * T + T && x < width; x += 2) {
-                    size_t p = (size_t)y * width + x;
-                    if (g[p] > 0) buf[m++] = r2[p] / g[p];
-                }
-            float c = INFINITY;
-            if (m >= (size_t)T / 4) {
-                /* Selection reorders buf; the k-th smallest is the same whatever the order. */
-                size_t k = (size_t)(0.9 * (double)(m - 1) + 0.5);
-                c = (float)(EAW_AUTO_VAR_CAP / CHI2_1_Q90 * select_k(buf, m, k));
-            }
-            cap[t] = c;
+            const float q = tile_q90(r2, g, 0, width, height, t % tw, t / tw, buf);
+            cap[t] = isinf(q) ? INFINITY : (float)(EAW_AUTO_VAR_CAP / CHI2_1_Q90 * q);
         }
         free(buf);
     }
@@ -174,20 +178,13 @@ eaw_result eaw_auto_var_cap_aov(float *var, const float *valid, int width, int h
 #pragma omp for schedule(dynamic, 4)
         for (int t = 0; t < tw * th; t++) {
             if (!buf) continue;
-            size_t m = 0;
             const int ty = t / tw, tx = t % tw;
+            /* valid is 0 or 1: the quantile of the ok pixels' positive variances. */
+            const float c =
+                EAW_AUTO_AOV_VAR_CAP * tile_q90(var, valid, 1, width, height, tx, ty, buf);
+            if (isinf(c)) continue;
             const int y1 = ty * T + T < height ? ty * T + T : height;
             const int x1 = tx * T + T < width ? tx * T + T : width;
-            /* The sample as tile_caps takes it: the quantile of 1024 values is close enough
-             * for a cap that sits a factor of 64 above it. */
-            for (int y = ty * T; y < y1; y += 2)
-                for (int x = tx * T; x < x1; x += 2) {
-                    const size_t p = (size_t)y * width + x;
-                    if (valid[p] > 0 && var[p] > 0) buf[m++] = var[p];
-                }
-            if (m < (size_t)T / 4) continue;
-            const size_t k = (size_t)(0.9 * (double)(m - 1) + 0.5);
-            const float c = EAW_AUTO_AOV_VAR_CAP * select_k(buf, m, k);
             for (int y = ty * T; y < y1; y++) {
                 float *vr = var + (size_t)y * width;
                 for (int x = tx * T; x < x1; x++)

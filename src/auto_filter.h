@@ -476,9 +476,10 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
     const int need_lum = params->levels_auto || !fv;
     long long nbg = 0, nbadg = 0, lcount = 0, nonfinite = 0, nalpha0 = 0, nrep0 = 0;
     double lsum = 0;
-    int nomem = 0, vany = 0;
+    int nomem = 0, vany = 0, eany = 0;
 #pragma omp parallel num_threads(threads)                                                          \
-    reduction(+ : nbg, lsum, lcount, nbadg, nonfinite, nalpha0, nrep0) reduction(| : nomem, vany)
+    reduction(+ : nbg, lsum, lcount, nbadg, nonfinite, nalpha0, nrep0)                              \
+    reduction(| : nomem, vany, eany)
     {
         float *zrow = calloc((size_t)w, sizeof *zrow), *orow = malloc((size_t)w * sizeof *orow);
         float *lrow = malloc((size_t)w * sizeof *lrow);
@@ -565,8 +566,8 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
             /* The sums apart: reductions in the loops above stop them vectorising. The integer
              * ones in a vectorised loop of their own (any order gives the same sums), the float
              * sum in order (its bits set ε). */
-            int rbg = 0, rbad = 0, rcount = 0, rnf = 0, rany = 0, ra0 = 0, rrep = 0;
-#pragma omp simd reduction(+ : rbg, rbad, rcount, rnf, ra0, rrep) reduction(| : rany)
+            int rbg = 0, rbad = 0, rcount = 0, rnf = 0, rany = 0, ra0 = 0, rrep = 0, remi = 0;
+#pragma omp simd reduction(+ : rbg, rbad, rcount, rnf, ra0, rrep) reduction(| : rany, remi)
             for (int x = 0; x < w; x++) {
                 rbg += bgr[x];
                 rbad += bad[x];
@@ -575,6 +576,7 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
                 rany |= (vr[x] > 0) & (fvr[x] > 0) & finite_f(fvr[x]);
                 ra0 += (amr[x] == 0) & !(bmr[x] != 0); /* reported apart from the background */
                 rrep += !(vr[x] > 0) & !fxr[x];        /* to repair: the sweep below keeps them */
+                remi |= (vr[x] > 0) & ((e0r[x] != 0) | (e1r[x] != 0) | (e2r[x] != 0));
             }
             float rsum = 0;
             for (int x = 0; x < w; x++)
@@ -586,6 +588,7 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
             lcount += rcount;
             nonfinite += rnf;
             vany |= rany;
+            eany |= remi;
             nalpha0 += ra0;
             nrep0 += rrep;
         }
@@ -644,8 +647,9 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
         } else
             eaw_auto_var_mad(lum, valid, w, h, threads, va);
     }
-    /* A lamp's edge without an emission pass to take it out: see EAW_AUTO_AOV_VAR_CAP. */
-    if (vsrc == 1 && !emi && eaw_auto_var_cap_aov(va, valid, w, h, threads) != EAW_OK) goto nomem;
+    /* A lamp's edge without an emission pass that takes it out (none, or zero wherever filtered:
+     * Env kept and Emit dropped): see EAW_AUTO_AOV_VAR_CAP. */
+    if (vsrc == 1 && !eany && eaw_auto_var_cap_aov(va, valid, w, h, threads) != EAW_OK) goto nomem;
     /* Noise-free pixels: zero variance all around (only when the variance is measured). A
      * measured noise-free pixel (an emitter, mostly) keeps its value and is nobody's neighbour:
      * next to a noisy surface it would be accepted by that surface's wide luminance tolerance
