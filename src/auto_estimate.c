@@ -144,11 +144,10 @@ static float tile_q90(const float *num, const float *den, int pos, int width, in
     return select_k(buf, m, (size_t)(0.9 * (double)(m - 1) + 0.5));
 }
 
-/* Per tile of EAW_AUTO_VAR_TILE^2 pixels: EAW_AUTO_VAR_CAP times the Gaussian-equivalent
- * variance of the 0.9 quantile of r2 / g over the tile (tile_q90), or +inf. Returns 0, or -1
- * when out of memory. */
-static int tile_caps(const float *r2, const float *g, int width, int height, int threads,
-                     float *cap)
+/* Per tile of EAW_AUTO_VAR_TILE^2 pixels: factor times the 0.9 quantile of num / den over the
+ * tile (tile_q90), or +inf. Returns 0, or -1 when out of memory. */
+static int tile_caps(const float *num, const float *den, int pos, double factor, int width,
+                     int height, int threads, float *cap)
 {
     const int T = EAW_AUTO_VAR_TILE, tw = (width + T - 1) / T, th = (height + T - 1) / T;
     int nomem = 0;
@@ -159,8 +158,8 @@ static int tile_caps(const float *r2, const float *g, int width, int height, int
 #pragma omp for schedule(dynamic, 4)
         for (int t = 0; t < tw * th; t++) {
             if (!buf) continue;
-            const float q = tile_q90(r2, g, 0, width, height, t % tw, t / tw, buf);
-            cap[t] = isinf(q) ? INFINITY : (float)(EAW_AUTO_VAR_CAP / CHI2_1_Q90 * q);
+            const float q = tile_q90(num, den, pos, width, height, t % tw, t / tw, buf);
+            cap[t] = isinf(q) ? INFINITY : (float)(factor * q);
         }
         free(buf);
     }
@@ -170,30 +169,21 @@ static int tile_caps(const float *r2, const float *g, int width, int height, int
 eaw_result eaw_auto_var_cap_aov(float *var, const float *valid, int width, int height, int threads)
 {
     const int T = EAW_AUTO_VAR_TILE, tw = (width + T - 1) / T, th = (height + T - 1) / T;
-    int nomem = 0;
-#pragma omp parallel num_threads(threads) reduction(| : nomem)
-    {
-        float *buf = malloc((size_t)(T / 2) * (T / 2) * sizeof *buf);
-        nomem = !buf;
-#pragma omp for schedule(dynamic, 4)
-        for (int t = 0; t < tw * th; t++) {
-            if (!buf) continue;
-            const int ty = t / tw, tx = t % tw;
-            /* valid is 0 or 1: the quantile of the ok pixels' positive variances. */
-            const float c =
-                EAW_AUTO_AOV_VAR_CAP * tile_q90(var, valid, 1, width, height, tx, ty, buf);
-            if (isinf(c)) continue;
-            const int y1 = ty * T + T < height ? ty * T + T : height;
-            const int x1 = tx * T + T < width ? tx * T + T : width;
-            for (int y = ty * T; y < y1; y++) {
-                float *vr = var + (size_t)y * width;
-                for (int x = tx * T; x < x1; x++)
-                    vr[x] = vr[x] < c ? vr[x] : c;
-            }
-        }
-        free(buf);
+    float *cap = malloc(((size_t)tw * th + 1) * sizeof *cap);
+    /* valid is 0 or 1: the quantile of the ok pixels' positive variances. */
+    if (!cap || tile_caps(var, valid, 1, EAW_AUTO_AOV_VAR_CAP, width, height, threads, cap) < 0) {
+        free(cap);
+        return EAW_ERR_NOMEM;
     }
-    return nomem ? EAW_ERR_NOMEM : EAW_OK;
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (int y = 0; y < height; y++) {
+        float *vr = var + (size_t)y * width;
+        const float *cr = cap + (size_t)(y / T) * tw;
+        for (int x = 0; x < width; x++)
+            vr[x] = vr[x] < cr[x / T] ? vr[x] : cr[x / T];
+    }
+    free(cap);
+    return EAW_OK;
 }
 
 eaw_result eaw_auto_var_moments_isa(const float *lum, const float *valid,
@@ -225,7 +215,7 @@ eaw_result eaw_auto_var_moments_isa(const float *lum, const float *valid,
 #pragma omp parallel for num_threads(threads) schedule(static)
     for (int y = 0; y < height; y++)
         row(lum, valid, normal, position, ipfoot, width, height, y, r2, g);
-    if (tile_caps(r2, g, width, height, threads, cap) < 0) {
+    if (tile_caps(r2, g, 0, EAW_AUTO_VAR_CAP / CHI2_1_Q90, width, height, threads, cap) < 0) {
         free(own);
         free(cap);
         return EAW_ERR_NOMEM;

@@ -1,17 +1,10 @@
 /* auto_reference.c: one auto-mode level by its formulas (auto_kernel.h) in double, tap by tap:
  * the oracle for the vectorised row kernels. */
-#include <float.h>
 #include <math.h>
 
 #include "auto_kernel.h"
 
 static const double kb3[5] = {1.0 / 16, 1.0 / 4, 3.0 / 8, 1.0 / 4, 1.0 / 16};
-
-/* A float of v, saturated at +-FLT_MAX as the row kernels' outputs (auto_kernel.h). */
-static float sat(double v)
-{
-    return (float)(v > FLT_MAX ? FLT_MAX : v < -FLT_MAX ? -FLT_MAX : v);
-}
 
 static double lum(const eaw_auto_level *L, size_t i)
 {
@@ -90,7 +83,7 @@ void eaw_auto_level_reference(const eaw_auto_level *L, int threads)
                 }
             }
             for (int c = 0; c < 3; c++)
-                L->o[c][p] = sat(sc[c] / sw);
+                L->o[c][p] = (float)(sc[c] / sw);
             L->ovar[p] = (float)(sv / (sw * sw));
         }
 }
