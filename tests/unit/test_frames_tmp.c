@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "testfds.h"
 #include "exrio.h"
 #include "tmpfiles.h"
 
@@ -55,18 +56,6 @@ static int only_f1(const char *path, void *ctx)
     const char *want = ctx;
     size_t l = strlen(path), w = strlen(want);
     return l >= w && strcmp(path + l - w, want) == 0;
-}
-
-/* Open file descriptors of this process (-1 when /proc cannot tell). */
-static int count_fds(void)
-{
-    DIR *d = opendir("/proc/self/fd");
-    if (!d) return -1;
-    int n = 0;
-    while (readdir(d))
-        n++;
-    closedir(d);
-    return n; /* includes ".", "..", and d's own descriptor, alike in every call */
 }
 
 /* A temporary's base name of this form. */
@@ -204,7 +193,7 @@ int main(void)
     /* The signal path removes exactly this process's temporaries in watched directories: not
      * the earlier form's with this pid (a container's other pid 1), nor another namespace's
      * with this pid and start, nor a name that only holds the mark. */
-    char own[512], own_other[128], own_old[128], own_inside[128];
+    char own[512], own_other[128], own_old[128], own_inside[600];
     CHECK(eaw_image_tmp_path("x/f3.exr", own, sizeof own) == EAW_OK);
     memmove(own, own + 2, strlen(own + 2) + 1);
     tname(own_other, sizeof own_other, "f3.exr", OTHER, me.pid, me.start, 0);

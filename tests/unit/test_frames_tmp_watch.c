@@ -9,21 +9,11 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "testfds.h"
 #include "imageio.h"
 #include "tmpfiles.h"
 
 #define NDIR 200
-
-static int count_fds(void)
-{
-    DIR *d = opendir("/proc/self/fd");
-    if (!d) return -1;
-    int n = 0;
-    while (readdir(d))
-        n++;
-    closedir(d);
-    return n;
-}
 
 int main(void)
 {
@@ -34,8 +24,9 @@ int main(void)
     for (int i = 0; i < NDIR; i++) {
         snprintf(dir[i], sizeof dir[i], "%s/o_%04d", root, i + 1);
         CHECK(mkdir(dir[i], 0777) == 0);
-        char out[256];
-        snprintf(out, sizeof out, "%s/f.exr", dir[i]);
+        char out[160];
+        const int k = snprintf(out, sizeof out, "%s/f.exr", dir[i]);
+        CHECK(k > 0 && (size_t)k < sizeof out);
         /* The name this process gives its temporary of that output: one of its own. */
         CHECK(eaw_image_tmp_path(out, tmp[i], sizeof tmp[i]) == EAW_OK);
         FILE *f = fopen(tmp[i], "w");
