@@ -4,6 +4,7 @@
  * eaw_tmp_same_target matches it to the output's path. */
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "check.h"
 #include "imageio.h"
@@ -48,8 +49,9 @@ int main(void)
     const char *tb = strrchr(tmp, '/') + 1;
     CHECK(strlen(tb) <= 255);
     char target[512];
-    long pid = 0;
-    CHECK(eaw_tmp_parse(tb, target, sizeof target, &pid));
+    eaw_tmp_id who;
+    CHECK(eaw_tmp_parse(tb, target, sizeof target, &who));
+    CHECK(who.pid == (long)getpid());
     eaw_tmp_key(name + 4, key);
     CHECK(strcmp(target, key) == 0);
     char full[600];
