@@ -24,6 +24,10 @@ static const char *find_token(const char *s, size_t *len, int *width)
             *width = (int)*len;
             return c;
         }
+        if (*c == '%' && c[1] == '%') {
+            c++; /* printf's %%, one '%' of the name (unescape) */
+            continue;
+        }
         if (*c == '%') {
             /* %d or %0Nd; any other '%' is an ordinary character of the name. */
             const char *e = c + 1;
@@ -41,6 +45,19 @@ static const char *find_token(const char *s, size_t *len, int *width)
         }
     }
     return NULL;
+}
+
+/* The n bytes at s with printf's %% as one '%', into a new string (NULL: out of memory). */
+static char *unescape(const char *s, size_t n)
+{
+    char *d = malloc(n + 1);
+    size_t o = 0;
+    for (size_t i = 0; d && i < n; i++) {
+        d[o++] = s[i];
+        if (s[i] == '%' && i + 1 < n && s[i + 1] == '%') i++;
+    }
+    if (d) d[o] = 0;
+    return d;
 }
 
 int eaw_pattern_has_token(const char *s)
@@ -71,15 +88,13 @@ eaw_result eaw_pattern_parse(const char *s, eaw_pattern *p, char *err, size_t er
         snprintf(err, errlen, "frame number of %d digits in '%s'; at most 12", w, s);
         return EAW_ERR_ARG;
     }
-    p->prefix = malloc((size_t)(t - s) + 1);
-    p->suffix = strdup(t + len);
+    p->prefix = unescape(s, (size_t)(t - s));
+    p->suffix = unescape(t + len, strlen(t + len));
     if (!p->prefix || !p->suffix) {
         eaw_pattern_free(p);
         snprintf(err, errlen, "out of memory");
         return EAW_ERR_NOMEM;
     }
-    memcpy(p->prefix, s, (size_t)(t - s));
-    p->prefix[t - s] = 0;
     p->width = w;
     return EAW_OK;
 }

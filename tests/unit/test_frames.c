@@ -116,6 +116,9 @@ static void test_patterns(void)
     CHECK(fmt_is("f.@@@.exr", 3, "f.003.exr"));
     CHECK(fmt_is("#", 5, "5"));
     CHECK(fmt_is("50%_grey_##.exr", 5, "50%_grey_05.exr")); /* a lone % is a character */
+    /* printf's %% is one '%' (and %%04d is no token, as printf prints it) */
+    CHECK(fmt_is("50%%_grey_%04d_%%.exr", 5, "50%_grey_0005_%.exr"));
+    CHECK(fmt_is("a%%%04d.exr", 5, "a%0005.exr"));
 
     CHECK(eaw_pattern_has_token("a_####.exr"));
     CHECK(eaw_pattern_has_token("a_%04d.exr"));
@@ -123,6 +126,8 @@ static void test_patterns(void)
     CHECK(!eaw_pattern_has_token("plain.exr"));
     CHECK(!eaw_pattern_has_token("50%_grey.exr"));
     CHECK(!eaw_pattern_has_token("a%0d.exr"));
+    CHECK(!eaw_pattern_has_token("f_%%04d.exr"));
+    CHECK(!eaw_pattern_has_token("f_%%d.exr"));
 
     eaw_pattern p;
     CHECK(eaw_pattern_parse("a_##_b_##.exr", &p, err, sizeof err) == EAW_ERR_ARG &&
