@@ -18,6 +18,15 @@ extern "C" {
  * auto/literal 0.173/0.265/0.283 at 1/4/16 spp (geomeans, with the 5x5 clamp); sqrt(step)
  * 0.177/0.259/0.270; step^0.75 and step^0.25 were between or worse at 4 spp. */
 #define EAW_AUTO_POS_SCALE 4.0f
+/* A level takes only the 9 taps of |dx|, |dy| <= 1 (auto_kernel.h) when the position term is on
+ * and leaves the outer ring less than this share of the kernel's weight on a surface facing the
+ * camera: there |P(p) - P(q)| = |d| s f for a tap d steps away, so the term is exp(-|d|^2 s / k^2)
+ * whatever the scene. With the default k 4 the share is 19.6, 16.3, 11.0, 4.8 and 0.8% at steps
+ * 1 to 16, so levels 1 on take the 3x3 taps. Bench (eawdenoise(1), AUTO MODE, tenth round):
+ * from level 1 on every case's relMSE moves by -1.7% to +1.1% and no geomean by more than 0.2%,
+ * and the 1080p filter takes 0.74x the time; from level 2 on (a share of 0.125) -0.8% to +0.8%
+ * and 0.80x; from level 3 on, no case by more than 0.3%. */
+#define EAW_AUTO_OUTER_SHARE 0.17
 /* The guide similarity of the local-moments variance window (auto_estimate.c): the filter's
  * defaults before the symmetric kernel, kept apart so the estimator is tuned on its own. */
 #define EAW_AUTO_MOMENTS_SIGMA_N 0.25f

@@ -241,6 +241,24 @@ static long long run_level(const eaw_auto_level *L, eaw_auto_row_fn row, const o
 
 /* The median of v over the pixels with ok > 0, on an even sample of at most ~4k of them (enough
  * for a cap; it is taken at every level). */
+/* The outer ring's share of the level's weight on a surface facing the camera
+ * (EAW_AUTO_OUTER_SHARE): h times the position term 2^(-log2(e) |d|^2 s / k^2) of each tap d, in
+ * double. */
+static double outer_share(long long s, float kp)
+{
+    static const double k5[5] = {1.0 / 16, 1.0 / 4, 3.0 / 8, 1.0 / 4, 1.0 / 16};
+    const double c = (double)s / ((double)kp * kp); /* in natural-log units */
+    double all = 0, ring = 0;
+    for (int j = 0; j < 5; j++)
+        for (int i = 0; i < 5; i++) {
+            const double d2 = (double)((i - 2) * (i - 2) + (j - 2) * (j - 2));
+            const double t = k5[i] * k5[j] * exp(-c * d2);
+            all += t;
+            if (i % 4 == 0 || j % 4 == 0) ring += t;
+        }
+    return ring / all;
+}
+
 static float sampled_median(const float *v, const float *ok, size_t n)
 {
     size_t m = 0, stride = n > 4096 ? n / 4096 : 1;
@@ -273,6 +291,7 @@ static void repair(const eaw_auto_level *L, const size_t *idx, size_t nrep, unsi
             for (int i = 0; i < 5; i++) {
                 long long qx = x + (i - 2) * s;
                 if (qx < 0 || qx >= w) continue;
+                if (L->inner && (i % 4 == 0 || j % 4 == 0)) continue; /* as the level's taps */
                 size_t q = (size_t)(qy * w + qx);
                 if (!(L->ok[q] > 0)) continue;
                 double wt = k[i] * k[j] * exp(-eaw_auto_guide_exponent(L, p, q));
@@ -790,10 +809,11 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
         ones[x] = 1.0f;
     outpass P = {w, frame->color, emi, alb, ones, valid, {NULL}, bg, fixed, done, out};
     long long tiles_skipped = 0;
-    int run = 0, folded = 0;
+    int run = 0, folded = 0, inner = 0;
     for (int lv = 0; lv < params->levels; lv++) {
         L.s = 1LL << lv;
         L.kps = 1.0f / (float)L.s; /* σ_p ∝ sqrt(step): EAW_AUTO_POS_SCALE in auto.h */
+        L.inner = pos && !params->all_taps && outer_share(L.s, kp) < EAW_AUTO_OUTER_SHARE;
         for (int c = 0; c < 3; c++) {
             L.c[c] = ia[c];
             L.o[c] = ib[c];
@@ -814,6 +834,7 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
             break;
         }
         tiles_skipped += sk;
+        inner += L.inner;
         folded = fold;
         if (nrep) repair(&L, repidx, (size_t)nrep, done, threads);
         run++;
@@ -889,6 +910,7 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
         report->tiles_skipped = tiles_skipped;
         report->tiles_total = (long long)run * ntile * h;
         report->terms_skipped = terms_skipped;
+        report->levels_inner = inner;
     }
     goto done;
 nomem:

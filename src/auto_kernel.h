@@ -22,6 +22,9 @@
  *   kps = 1 / s.
  * Outputs: c' = Σ w c(q) / Σ w, Var' = Σ w^2 Var(q) / (Σ w)^2 (SVGF eq. 5); a pixel with
  * ok = 0 passes through (colour and variance) and is nobody's neighbour.
+ * A level with inner set takes the 9 taps of |dx|, |dy| <= 1 only (h unchanged, the outer ring's
+ * weights 0): where the position term's tolerance leaves the ring a small share of the kernel
+ * (EAW_AUTO_OUTER_SHARE in auto.h), its 16 taps are not evaluated.
  */
 typedef struct eaw_auto_level {
     int w, h;
@@ -36,6 +39,7 @@ typedef struct eaw_auto_level {
     const float *n[3], *p[3]; /* guide planes (finite); NULL = term off */
     float kn, kps;
     int want_var;                     /* 0: ovar is not written (the last level) */
+    int inner;                        /* 1: the 3x3 taps only (above) */
     const unsigned char *tile_active; /* per row, per EAW_AUTO_TILE pixels; NULL = all active */
     /* The quantities α and β are made of: sl and eps also for the row kernels' α, the rest for
      * the reference loop (auto_reference.c). */
@@ -252,6 +256,12 @@ static ALWAYS_INLINE vf ak_lum(const vf c[3])
 static const int AK_FDX[12] = {1, 2, -2, -1, 0, 1, 2, -2, -1, 0, 1, 2};
 static const int AK_FDY[12] = {0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2};
 
+/* Forward tap k lies on the outer ring (|dx| = 2 or dy = 2): skipped by an inner level. */
+static ALWAYS_INLINE int ak_outer(int k)
+{
+    return AK_FDY[k] == 2 || AK_FDX[k] == 2 || AK_FDX[k] == -2;
+}
+
 typedef struct akrow {
     const eaw_auto_level *L;
     long long s, w, y, yo;
@@ -406,16 +416,16 @@ static ALWAYS_INLINE void ak_finish(const akrow *R, akctr *C, long long x0, long
 }
 
 static ALWAYS_INLINE void ak_inside(const akrow *R, long long x0, const int HN, const int HP,
-                                    const int WV)
+                                    const int WV, const int IN)
 {
     akctr C;
     ak_centre(R, &C, x0, 0, HN, HP);
 #pragma GCC unroll 12
     for (int k = 0; k < 12; k++)
-        ak_fwd(R, &C, x0, k, 0, 0, HN, HP, 1, WV);
+        if (!(IN && ak_outer(k))) ak_fwd(R, &C, x0, k, 0, 0, HN, HP, 1, WV);
 #pragma GCC unroll 12
     for (int k = 0; k < 12; k++)
-        ak_bwd(R, &C, x0, k, 0, WV);
+        if (!(IN && ak_outer(k))) ak_bwd(R, &C, x0, k, 0, WV);
     ak_finish(R, &C, x0, VW, 0, WV);
 }
 
@@ -423,15 +433,15 @@ static ALWAYS_INLINE void ak_inside(const akrow *R, long long x0, const int HN, 
 __attribute__((noinline)) static void ak_border(const akrow *R, long long x0, int acc)
 {
     const eaw_auto_level *L = R->L;
-    const int hn = L->n[0] != NULL, hp = L->p[0] != NULL, wv = L->want_var;
+    const int hn = L->n[0] != NULL, hp = L->p[0] != NULL, wv = L->want_var, in = L->inner;
     const int part0 = x0 + VW > R->w;
     akctr C;
     ak_centre(R, &C, x0, part0, hn, hp);
     for (int k = 0; k < 12; k++)
-        ak_fwd(R, &C, x0, k, 1, part0, hn, hp, acc, wv);
+        if (!(in && ak_outer(k))) ak_fwd(R, &C, x0, k, 1, part0, hn, hp, acc, wv);
     if (!acc) return;
     for (int k = 0; k < 12; k++)
-        ak_bwd(R, &C, x0, k, 1, wv);
+        if (!(in && ak_outer(k))) ak_bwd(R, &C, x0, k, 1, wv);
     ak_finish(R, &C, x0, part0 ? R->w - x0 : VW, part0, wv);
 }
 
@@ -451,7 +461,8 @@ static void ak_rowinit(akrow *R, const eaw_auto_level *L, eaw_ring *G, eaw_auto_
         R->fro[d] = R->fok[d] ? fy * L->w : 0;
         R->bro[d] = R->bok[d] ? by * L->w : 0;
         R->bw[d] = slots[d] >= 0 ? G->w + (size_t)slots[d] * G->slot + G->pad : NULL;
-        R->ar[d] = R->fok[d] ? ak_arow(L, A, fy, y) : NULL;
+        /* An inner level's taps reach rows y +- s only. */
+        R->ar[d] = R->fok[d] && !(L->inner && d == 2) ? ak_arow(L, A, fy, y) : NULL;
     }
     R->fw = G->w + (size_t)slot * G->slot + G->pad;
 }
@@ -482,11 +493,12 @@ static void ak_skip(const akrow *R, long long x0)
     if (L->want_var) memcpy(L->ovar + R->yo + x0, L->var + R->yo + x0, bytes);
 }
 
-static ALWAYS_INLINE long long ak_row_body(const akrow *R, const int HN, const int HP, const int WV)
+static ALWAYS_INLINE long long ak_row_body(const akrow *R, const int HN, const int HP, const int WV,
+                                           const int IN)
 {
     enum { T = EAW_AUTO_TILE };
     const long long w = R->w, s = R->s;
-    const long long xlo = 2 * s, xhi = w - 2 * s;
+    const long long xlo = (IN ? 1 : 2) * s, xhi = w - (IN ? 1 : 2) * s;
     const unsigned char *act =
         R->L->tile_active ? R->L->tile_active + R->y * ((w + T - 1) / T) : NULL;
     long long skipped = 0;
@@ -495,7 +507,7 @@ static ALWAYS_INLINE long long ak_row_body(const akrow *R, const int HN, const i
             skipped += x0 % T == 0;
             ak_skip(R, x0);
         } else if (x0 >= xlo && x0 + VW <= xhi) {
-            ak_inside(R, x0, HN, HP, WV);
+            ak_inside(R, x0, HN, HP, WV, IN);
         } else {
             ak_border(R, x0, 1);
         }
@@ -509,17 +521,18 @@ long long ROW_FN(const eaw_auto_level *L, int y, eaw_ring *G, eaw_auto_arows *A)
     const long long s = L->s;
     int slots[3], need[3];
     eaw_ring_claim(G, y, s, slots, need);
-    for (int d = 1; d < 3; d++)
+    for (int d = 1; d < (L->inner ? 2 : 3); d++)
         if (need[d]) ak_refill(L, G, A, y - d * s, slots[d]);
     const int slot = slots[0];
     akrow R;
     ak_rowinit(&R, L, G, A, y, slot, slots);
     G->row[slot] = y;
     const int HN = L->n[0] != NULL, HP = L->p[0] != NULL, WV = L->want_var != 0;
-    switch (HN | HP << 1 | WV << 2) {
+    const int IN = L->inner != 0;
+    switch (HN | HP << 1 | WV << 2 | IN << 3) {
 #define AK_CASE(k)                                                                                 \
     case k:                                                                                        \
-        return ak_row_body(&R, k & 1, (k >> 1) & 1, (k >> 2) & 1);
+        return ak_row_body(&R, k & 1, (k >> 1) & 1, (k >> 2) & 1, (k >> 3) & 1);
         AK_CASE(0)
         AK_CASE(1)
         AK_CASE(2)
@@ -527,8 +540,16 @@ long long ROW_FN(const eaw_auto_level *L, int y, eaw_ring *G, eaw_auto_arows *A)
         AK_CASE(4)
         AK_CASE(5)
         AK_CASE(6)
+        AK_CASE(7)
+        AK_CASE(8)
+        AK_CASE(9)
+        AK_CASE(10)
+        AK_CASE(11)
+        AK_CASE(12)
+        AK_CASE(13)
+        AK_CASE(14)
     default:
-        return ak_row_body(&R, 1, 1, 1);
+        return ak_row_body(&R, 1, 1, 1, 1);
 #undef AK_CASE
     }
 }

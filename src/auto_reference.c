@@ -68,6 +68,7 @@ void eaw_auto_level_reference(const eaw_auto_level *L, int threads)
                 for (int i = 0; i < 5; i++) {
                     long long qx = x + (i - 2) * s;
                     if (qx < 0 || qx >= w) continue;
+                    if (L->inner && (i % 4 == 0 || j % 4 == 0)) continue; /* the outer ring */
                     size_t q = (size_t)(qy * w + qx);
                     if (!(L->ok[q] > 0)) continue;
                     double wt = kb3[i] * kb3[j];

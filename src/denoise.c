@@ -686,12 +686,12 @@ void eaw_denoise_json(FILE *out, const eaw_denoise_opts *o, const eaw_denoise_st
                 ", \"variance\": \"%s\", \"levels_auto\": %s, \"skipped\": {\"background_pixels\": "
                 "%lld, \"noise_free_pixels\": %lld, \"tiles\": %lld, \"tiles_total\": %lld, "
                 "\"normal_term\": %s, \"position_term\": %s, \"albedo\": %s, \"levels\": %d, "
-                "\"alpha_zero_pixels\": %lld}}",
+                "\"alpha_zero_pixels\": %lld, \"outer_ring_levels\": %d}}",
                 vs[r->variance_source & 3], p->levels_auto ? "true" : "false", r->pixels_background,
                 r->pixels_noise_free, r->tiles_skipped, r->tiles_total,
                 r->terms_skipped & 1 ? "true" : "false", r->terms_skipped & 2 ? "true" : "false",
                 r->terms_skipped & 4 ? "true" : "false", p->levels - r->levels_run,
-                r->pixels_alpha_zero);
+                r->pixels_alpha_zero, r->levels_inner);
     }
     eaw_passes_json(out, &st->passes);
     fputs(", \"seconds\": {\"read\": ", out);

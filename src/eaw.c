@@ -1,6 +1,8 @@
 /* eaw.c: result strings, version, ISA names and parameter defaults of libeaw. */
 #include "eaw.h"
 
+#include <string.h>
+
 const char *eaw_result_string(eaw_result r)
 {
     switch (r) {
@@ -54,6 +56,7 @@ const char *eaw_isa_name(eaw_isa isa)
 
 void eaw_params_default(eaw_params *p)
 {
+    memset(p, 0, sizeof *p); /* every field added later starts at 0, its default */
     p->levels = 5;
     p->sigma_color = 1.0f;
     p->sigma_normal = 0.1f;
@@ -68,5 +71,6 @@ void eaw_params_default(eaw_params *p)
     p->variance_estimator = 0;
     p->no_skip = 0;
     p->force_albedo = 0;
+    p->all_taps = 0;
     p->color_distance = EAW_COLOR_DISTANCE_LINEAR;
 }

@@ -378,11 +378,11 @@ static void print_verbose(const eaw_denoise_opts *o, const eaw_denoise_stats *st
                 "%g), variance from %s, %lld pixels clamped as fireflies\n  skipped   %lld "
                 "background and "
                 "%lld noise-free pixels, %lld of %lld row tiles, terms 0x%x (1 normal, 2 "
-                "position, 4 albedo)\n",
+                "position, 4 albedo), the outer taps of %d levels\n",
                 r->levels_run, r->sigma_luminance, r->sigma_normal, r->sigma_position,
                 r->position_footprint, vs[r->variance_source & 3], r->pixels_clamped,
                 r->pixels_background, r->pixels_noise_free, r->tiles_skipped, r->tiles_total,
-                r->terms_skipped);
+                r->terms_skipped, r->levels_inner);
     }
     eaw_passes_print(stderr, &st->passes);
     if (st->report.nonfinite_in)

@@ -1,6 +1,6 @@
 /* test_auto_kernel.c: the vectorised auto-mode kernels against the double-precision reference
- * loop of the same formulas, bit-identity over thread counts and between AVX2 and AVX-512, and
- * the non-finite colour rules of auto mode. */
+ * loop of the same formulas, bit-identity over thread counts and between AVX2 and AVX-512, the
+ * rule for levels of 3x3 taps, and the non-finite colour rules of auto mode. */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -86,6 +86,8 @@ static int identical(float a[3][N], float b[3][N])
     return memcmp(a, b, sizeof(float) * 3 * N) == 0;
 }
 
+static int all_taps; /* eaw_params.all_taps of every run() */
+
 static eaw_result run(const eaw_frame *f, float *o[3], eaw_isa isa, int threads, int levels)
 {
     eaw_params p;
@@ -94,18 +96,22 @@ static eaw_result run(const eaw_frame *f, float *o[3], eaw_isa isa, int threads,
     p.isa = isa;
     p.threads = threads;
     p.levels = levels;
+    p.all_taps = all_taps;
     return eaw_filter(f, o, &p, NULL);
 }
 
-/* Every ISA against the reference, with and without each guide term; 1, 2, 3 threads give the
- * same bits; AVX2 and AVX-512 (both FMA) give the same bits. */
+/* Every ISA against the reference, with and without each guide term, and with the position term
+ * both with its 3x3 levels (levels 1 to 4 here) and with all 25 taps at every level; 1, 2, 3
+ * threads give the same bits; AVX2 and AVX-512 (both FMA) give the same bits. */
 static void test_against_reference(void)
 {
     static const eaw_isa isas[3] = {EAW_ISA_SCALAR, EAW_ISA_AVX2, EAW_ISA_AVX512};
     /* The bound: float sums and the polynomial exp2 against double and exp(), over 5 levels
-     * (measured worst 4.2e-7 of the range, see the printout); 10x that. */
+     * (measured worst 6e-7 of the range, see the printout); about 10x that. */
     const double tol = 5e-6;
-    for (int terms = 0; terms < 4; terms++) {
+    for (int tv = 0; tv < 6; tv++) {
+        const int terms = tv < 4 ? tv : tv - 2; /* 4, 5: position on, all taps */
+        all_taps = tv >= 4;
         eaw_frame f;
         rng = 12345 + terms;
         make_frame(&f);
@@ -121,8 +127,9 @@ static void test_against_reference(void)
             }
             CHECK(r == EAW_OK);
             double d = rel_diff(out, ref);
-            printf("terms %d (normal %d position %d): %-7s vs reference: %.3g of the range\n",
-                   terms, terms & 1, terms >> 1, eaw_isa_name(isas[k]), d);
+            printf("terms %d (normal %d position %d%s): %-7s vs reference: %.3g of the range\n",
+                   terms, terms & 1, terms >> 1, all_taps ? ", all taps" : "",
+                   eaw_isa_name(isas[k]), d);
             CHECK(d <= tol);
             for (int t = 2; t <= 3; t++) {
                 CHECK(run(&f, pout2, isas[k], t, 5) == EAW_OK);
@@ -138,6 +145,48 @@ static void test_against_reference(void)
             }
         }
     }
+    all_taps = 0;
+}
+
+/* Which levels take the 3x3 taps (EAW_AUTO_OUTER_SHARE): with the position term only, those whose
+ * outer ring's share exp(-|d|^2 s / k^2) is under 0.17: steps 2 to 16 at k 4 (shares 16.3 to
+ * 0.8%, step 1 19.6%), steps 8 and 16 at k 8 (16.3, 11.0%; step 4 19.6%), none at k 16 (19.6% at
+ * 16), none without positions or with all_taps; and they change the output (the ring's weight is
+ * not negligible on this frame), so the count is not a label only. */
+static void test_inner_levels(void)
+{
+    eaw_frame f;
+    rng = 4242;
+    make_frame(&f);
+    static const struct {
+        float kp;
+        int pos, all, want;
+    } cases[] = {{0, 1, 0, 4},  {4, 1, 0, 4}, {8, 1, 0, 2},
+                 {16, 1, 0, 0}, {0, 0, 0, 0}, {0, 1, 1, 0}};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        eaw_frame g = f;
+        if (!cases[i].pos) g.position[0] = g.position[1] = g.position[2] = NULL;
+        eaw_params p;
+        eaw_params_default(&p);
+        p.mode = EAW_MODE_AUTO;
+        p.position_scale = cases[i].kp;
+        p.all_taps = cases[i].all;
+        eaw_report r;
+        memset(&r, 0xff, sizeof r);
+        CHECK(eaw_filter(&g, pout, &p, &r) == EAW_OK);
+        printf("k %g position %d all_taps %d: %d levels of 3x3 taps\n", cases[i].kp, cases[i].pos,
+               cases[i].all, r.levels_inner);
+        CHECK(r.levels_inner == cases[i].want);
+    }
+    eaw_params p;
+    eaw_params_default(&p);
+    p.mode = EAW_MODE_AUTO;
+    CHECK(eaw_filter(&f, pout, &p, NULL) == EAW_OK);
+    p.all_taps = 1;
+    CHECK(eaw_filter(&f, pout2, &p, NULL) == EAW_OK);
+    const double d = rel_diff(out, out2);
+    printf("3x3 levels against all taps: %.3g of the range\n", d);
+    CHECK(d > 1e-4);
 }
 
 /* A deliberately wrong reference would be caught: one level more, or the luminance term off
@@ -214,6 +263,7 @@ static void test_nonfinite(void)
 int main(void)
 {
     test_against_reference();
+    test_inner_levels();
     test_tolerance_is_tight();
     test_nonfinite();
     CHECK_DONE();

@@ -51,10 +51,10 @@ static int run(const eaw_frame *fr, const eaw_params *p, float *out[3], eaw_repo
 }
 
 /* Auto-mode variants from "key=value,key=value" (levels, sl, sn, kp, est, lauto, noalb, novar,
- * noskip, falb, ws, isa) into p and the VF_* bits of *frm: noalb 1 leaves the albedo out of the
- * frame, novar 1 the variance AOV (so that auto mode estimates the variance, as for a Blender
- * file), ws 1 (--time-1080 only) runs auto mode with one eaw_workspace kept across the rounds, as
- * a sequence of frames does; falb 1 is force_albedo (no detail test). */
+ * noskip, falb, alltaps, ws, isa) into p and the VF_* bits of *frm: noalb 1 leaves the albedo out
+ * of the frame, novar 1 the variance AOV (so that auto mode estimates the variance, as for a
+ * Blender file), ws 1 (--time-1080 only) runs auto mode with one eaw_workspace kept across the
+ * rounds, as a sequence of frames does; falb 1 is force_albedo (no detail test). */
 enum { VF_NOALB = 1, VF_NOVAR = 2, VF_WS = 4 };
 
 static void apply_variant(const char *v, eaw_params *p, int *frm)
@@ -77,6 +77,7 @@ static void apply_variant(const char *v, eaw_params *p, int *frm)
         if (!strcmp(tok, "novar")) *frm = x != 0 ? *frm | VF_NOVAR : *frm & ~VF_NOVAR;
         if (!strcmp(tok, "noskip")) p->no_skip = (int)x;
         if (!strcmp(tok, "falb")) p->force_albedo = (int)x;
+        if (!strcmp(tok, "alltaps")) p->all_taps = (int)x;
         if (!strcmp(tok, "ws")) *frm = x != 0 ? *frm | VF_WS : *frm & ~VF_WS;
         if (!strcmp(tok, "isa")) p->isa = (eaw_isa)x; /* the eaw_isa number: 3 AVX2, 4 AVX-512 */
     }
