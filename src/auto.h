@@ -18,15 +18,15 @@ extern "C" {
  * auto/literal 0.173/0.265/0.283 at 1/4/16 spp (geomeans, with the 5x5 clamp); sqrt(step)
  * 0.177/0.259/0.270; step^0.75 and step^0.25 were between or worse at 4 spp. */
 #define EAW_AUTO_POS_SCALE 4.0f
-/* A level takes only the 9 taps of |dx|, |dy| <= 1 (auto_kernel.h) when the position term is on
- * and leaves the outer ring less than this share of the kernel's weight on a surface facing the
- * camera: there |P(p) - P(q)| = |d| s f for a tap d steps away, so the term is exp(-|d|^2 s / k^2)
- * whatever the scene. With the default k 4 the share is 19.6, 16.3, 11.0, 4.8 and 0.8% at steps
- * 1 to 16, so levels 1 on take the 3x3 taps. Bench (eawdenoise(1), AUTO MODE, tenth round):
- * from level 1 on every case's relMSE moves by -1.7% to +1.1% and no geomean by more than 0.2%,
- * and the 1080p filter takes 0.74x the time; from level 2 on (a share of 0.125) -0.8% to +0.8%
- * and 0.80x; from level 3 on, no case by more than 0.3%. */
-#define EAW_AUTO_OUTER_SHARE 0.17
+/* Auto mode's levels take the 9 taps of |dx|, |dy| <= 1 of the B3 kernel (auto_kernel.h), not
+ * its 25 (eaw_params.all_taps): without the outer ring every relMSE geomean was lower, and a level
+ * costs about half. Bench (eawdenoise(1), AUTO MODE, tenth round), auto/literal geomeans at
+ * 1/4/16 spp: 0.152/0.238/0.244 -> 0.151/0.233/0.238, on two unseen seed sets 0.121/0.215/0.226
+ * -> 0.120/0.210/0.221 and 0.105/0.217/0.211 -> 0.104/0.213/0.207, SSIM up on every case but
+ * shadows 1 spp (0.9087 -> 0.9086); the 3x3 taps only from level 1 on (where the position term
+ * alone leaves the outer ring under 17% of the weight) 0.153/0.238/0.243; the 3x3 binomial (1/4,
+ * 1/2, 1/4) instead of B3's inner (1/4, 3/8, 1/4) 0.166/0.242/0.239. Without a position AOV too:
+ * relMSE geomeans 0.01932/0.00782/0.00330 -> 0.01894/0.00753/0.00321. */
 /* The guide similarity of the local-moments variance window (auto_estimate.c): the filter's
  * defaults before the symmetric kernel, kept apart so the estimator is tuned on its own. */
 #define EAW_AUTO_MOMENTS_SIGMA_N 0.25f

@@ -241,24 +241,6 @@ static long long run_level(const eaw_auto_level *L, eaw_auto_row_fn row, const o
 
 /* The median of v over the pixels with ok > 0, on an even sample of at most ~4k of them (enough
  * for a cap; it is taken at every level). */
-/* The outer ring's share of the level's weight on a surface facing the camera
- * (EAW_AUTO_OUTER_SHARE): h times the position term 2^(-log2(e) |d|^2 s / k^2) of each tap d, in
- * double. */
-static double outer_share(long long s, float kp)
-{
-    static const double k5[5] = {1.0 / 16, 1.0 / 4, 3.0 / 8, 1.0 / 4, 1.0 / 16};
-    const double c = (double)s / ((double)kp * kp); /* in natural-log units */
-    double all = 0, ring = 0;
-    for (int j = 0; j < 5; j++)
-        for (int i = 0; i < 5; i++) {
-            const double d2 = (double)((i - 2) * (i - 2) + (j - 2) * (j - 2));
-            const double t = k5[i] * k5[j] * exp(-c * d2);
-            all += t;
-            if (i % 4 == 0 || j % 4 == 0) ring += t;
-        }
-    return ring / all;
-}
-
 static float sampled_median(const float *v, const float *ok, size_t n)
 {
     size_t m = 0, stride = n > 4096 ? n / 4096 : 1;
@@ -812,8 +794,8 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
     int run = 0, folded = 0, inner = 0;
     for (int lv = 0; lv < params->levels; lv++) {
         L.s = 1LL << lv;
-        L.kps = 1.0f / (float)L.s; /* σ_p ∝ sqrt(step): EAW_AUTO_POS_SCALE in auto.h */
-        L.inner = pos && !params->all_taps && outer_share(L.s, kp) < EAW_AUTO_OUTER_SHARE;
+        L.kps = 1.0f / (float)L.s;   /* σ_p ∝ sqrt(step): EAW_AUTO_POS_SCALE in auto.h */
+        L.inner = !params->all_taps; /* 3x3 taps: auto.h */
         for (int c = 0; c < 3; c++) {
             L.c[c] = ia[c];
             L.o[c] = ib[c];

@@ -22,9 +22,8 @@
  *   kps = 1 / s.
  * Outputs: c' = Σ w c(q) / Σ w, Var' = Σ w^2 Var(q) / (Σ w)^2 (SVGF eq. 5); a pixel with
  * ok = 0 passes through (colour and variance) and is nobody's neighbour.
- * A level with inner set takes the 9 taps of |dx|, |dy| <= 1 only (h unchanged, the outer ring's
- * weights 0): where the position term's tolerance leaves the ring a small share of the kernel
- * (EAW_AUTO_OUTER_SHARE in auto.h), its 16 taps are not evaluated.
+ * A level with inner set (auto mode's default, auto.h) takes the 9 taps of |dx|, |dy| <= 1 only
+ * (h unchanged, renormalised by Σ w): the outer ring's 16 taps are not evaluated.
  */
 typedef struct eaw_auto_level {
     int w, h;

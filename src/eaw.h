@@ -100,8 +100,8 @@ typedef struct eaw_params {
     int no_skip;             /* 1: evaluate every pixel (for testing the skips) */
     int force_albedo;        /* 1: demodulate even by an albedo that does not explain the colour
                                 (the detail test of auto_albedo.c, EAW_AUTO_ALBEDO_RATIO) */
-    int all_taps;            /* 1: every level takes all 25 taps (no 3x3 levels, see
-                                EAW_AUTO_OUTER_SHARE in auto.h) */
+    int all_taps;            /* 1: every level takes the 25 taps of the B3 kernel, not the
+                                inner 3x3 (auto.h) */
     eaw_color_distance color_distance; /* EAW_MODE_LITERAL; default LINEAR */
 } eaw_params;
 
@@ -162,8 +162,7 @@ typedef struct eaw_report {
                                     levels */
     long long tiles_total;       /* the same segments, filtered or not */
     int terms_skipped;           /* bit 0 normal, 1 position, 2 albedo: constant AOV, not used */
-    int levels_inner;            /* levels run with the 3x3 taps only (the outer ring's share of
-                                    the weight under EAW_AUTO_OUTER_SHARE, auto.h) */
+    int levels_inner;            /* levels run with the 3x3 taps only (all but with all_taps) */
 } eaw_report;
 
 /* Filter frame->color into out[0..2] (width*height floats each, may not alias the input).

@@ -100,17 +100,17 @@ static eaw_result run(const eaw_frame *f, float *o[3], eaw_isa isa, int threads,
     return eaw_filter(f, o, &p, NULL);
 }
 
-/* Every ISA against the reference, with and without each guide term, and with the position term
- * both with its 3x3 levels (levels 1 to 4 here) and with all 25 taps at every level; 1, 2, 3
- * threads give the same bits; AVX2 and AVX-512 (both FMA) give the same bits. */
+/* Every ISA against the reference, with and without each guide term, with the 3x3 taps (auto
+ * mode's) and with all 25 (all_taps); 1, 2, 3 threads give the same bits; AVX2 and AVX-512 (both
+ * FMA) give the same bits. */
 static void test_against_reference(void)
 {
     static const eaw_isa isas[3] = {EAW_ISA_SCALAR, EAW_ISA_AVX2, EAW_ISA_AVX512};
     /* The bound: float sums and the polynomial exp2 against double and exp(), over 5 levels
      * (measured worst 6e-7 of the range, see the printout); about 10x that. */
     const double tol = 5e-6;
-    for (int tv = 0; tv < 6; tv++) {
-        const int terms = tv < 4 ? tv : tv - 2; /* 4, 5: position on, all taps */
+    for (int tv = 0; tv < 8; tv++) {
+        const int terms = tv & 3;
         all_taps = tv >= 4;
         eaw_frame f;
         rng = 12345 + terms;
@@ -148,11 +148,9 @@ static void test_against_reference(void)
     all_taps = 0;
 }
 
-/* Which levels take the 3x3 taps (EAW_AUTO_OUTER_SHARE): with the position term only, those whose
- * outer ring's share exp(-|d|^2 s / k^2) is under 0.17: steps 2 to 16 at k 4 (shares 16.3 to
- * 0.8%, step 1 19.6%), steps 8 and 16 at k 8 (16.3, 11.0%; step 4 19.6%), none at k 16 (19.6% at
- * 16), none without positions or with all_taps; and they change the output (the ring's weight is
- * not negligible on this frame), so the count is not a label only. */
+/* Auto mode's levels take the 3x3 taps (auto.h), with or without guides and whatever the position
+ * scale, unless all_taps; the report counts them, and the outer ring's weight is not negligible on
+ * this frame (the two outputs differ), so the count is not a label only. */
 static void test_inner_levels(void)
 {
     eaw_frame f;
@@ -161,8 +159,7 @@ static void test_inner_levels(void)
     static const struct {
         float kp;
         int pos, all, want;
-    } cases[] = {{0, 1, 0, 4},  {4, 1, 0, 4}, {8, 1, 0, 2},
-                 {16, 1, 0, 0}, {0, 0, 0, 0}, {0, 1, 1, 0}};
+    } cases[] = {{0, 1, 0, 5}, {16, 1, 0, 5}, {0, 0, 0, 5}, {0, 1, 1, 0}, {0, 0, 1, 0}};
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         eaw_frame g = f;
         if (!cases[i].pos) g.position[0] = g.position[1] = g.position[2] = NULL;
@@ -174,9 +171,9 @@ static void test_inner_levels(void)
         eaw_report r;
         memset(&r, 0xff, sizeof r);
         CHECK(eaw_filter(&g, pout, &p, &r) == EAW_OK);
-        printf("k %g position %d all_taps %d: %d levels of 3x3 taps\n", cases[i].kp, cases[i].pos,
-               cases[i].all, r.levels_inner);
-        CHECK(r.levels_inner == cases[i].want);
+        printf("k %g position %d all_taps %d: %d of 5 levels with 3x3 taps\n", cases[i].kp,
+               cases[i].pos, cases[i].all, r.levels_inner);
+        CHECK(r.levels_inner == cases[i].want && r.levels_run == 5);
     }
     eaw_params p;
     eaw_params_default(&p);
@@ -185,7 +182,7 @@ static void test_inner_levels(void)
     p.all_taps = 1;
     CHECK(eaw_filter(&f, pout2, &p, NULL) == EAW_OK);
     const double d = rel_diff(out, out2);
-    printf("3x3 levels against all taps: %.3g of the range\n", d);
+    printf("3x3 taps against all 25: %.3g of the range\n", d);
     CHECK(d > 1e-4);
 }
 
