@@ -5,8 +5,9 @@ DEB_PKGS = gcc g++ make pkg-config libopenexr-dev libimath-dev openexr libopenim
            python3-numpy python3-openimageio clang-14 libclang-rt-14-dev \
            fonts-dejavu-core libdeflate0
 
-# Only the suite needs these: genuine peers and files (Blender, POV-Ray, GNU parallel, skimage).
-DEB_TEST_PKGS = blender python3-skimage povray parallel
+# Only the suite needs these: genuine peers and files (Blender, POV-Ray, GNU parallel, skimage),
+# and strace (which system calls a write makes).
+DEB_TEST_PKGS = blender python3-skimage povray parallel strace
 
 # Prints the missing ones (empty when all are there).
 DEB_MISSING = $(call deb_missing,$(DEB_PKGS))

@@ -2,6 +2,7 @@
  */
 #include "exrio_imf.h"
 #include "exrio_internal.h"
+#include "imageio.h"
 #include "planes.h"
 
 #include <openexr.h>
@@ -1156,6 +1157,8 @@ eaw_result eaw_exr_write(const char *path, const eaw_part *parts, int nparts, co
     if (rv != EXR_ERR_SUCCESS) {
         unlink(tmp);
         res = lib_fail(&st, rv, 1, "cannot write", err, errlen);
+    } else {
+        eaw_sync_dir_of(path);
     }
     free(tmp);
     return res;

@@ -89,6 +89,11 @@ int eaw_tmp_proc_stat(long pid, char *state, unsigned long long *start);
 eaw_result eaw_tmp_name(const char *path, unsigned long n, char *tmp, size_t len);
 /* The temporary name of an atomic write of path outside exrio.c (n from 1000000 up). */
 eaw_result eaw_image_tmp_path(const char *path, char *tmp, size_t len);
+/* After an atomic write's rename into path: fsync of path's directory, so that a power cut
+ * after the call leaves the new file under its name, not the old one or none (the file's own
+ * data was synced before the rename). Best effort: a directory that cannot be opened or synced
+ * (some file systems refuse fsync on one) changes nothing of the write's result. */
+void eaw_sync_dir_of(const char *path);
 
 /* The target's part of its temporaries' names (every atomic write's, exrio.c's too): the base
  * name itself up to EAW_TMP_KEY_MAX bytes; a longer one is cut to EAW_TMP_KEY_MAX - 17 bytes

@@ -1,4 +1,5 @@
-/* imageio_tmp.c: the names of atomic writes' temporaries: target keys and writer identity. */
+/* imageio_tmp.c: atomic writes' temporaries: their names (target keys, writer identity) and the
+ * directory sync after their rename. */
 /* Its own file because the OpenImageIO module (eaw-oiio.so) links it too, and nothing else of
  * imageio.c. The module's copy has its own counter: the names of the program's PFM writes and of
  * the module's writes can repeat only for one target written twice at once, which the callers
@@ -167,4 +168,22 @@ eaw_result eaw_image_tmp_path(const char *path, char *tmp, size_t len)
     unsigned long n = __atomic_fetch_add(&counter, 1, __ATOMIC_RELAXED);
     /* 1000000 + n keeps the names apart from exrio.c's own counter for the same target. */
     return eaw_tmp_name(path, 1000000ul + n, tmp, len);
+}
+
+void eaw_sync_dir_of(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    char dir[4096];
+    if (!slash)
+        snprintf(dir, sizeof dir, ".");
+    else if (slash == path)
+        snprintf(dir, sizeof dir, "/");
+    else if ((size_t)(slash - path) < sizeof dir)
+        snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
+    else
+        return;
+    int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) return;
+    (void)fsync(fd);
+    close(fd);
 }

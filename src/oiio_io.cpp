@@ -254,6 +254,7 @@ eaw_result eaw_oiio_write_pixels(const char *path, const char *format, const OII
         why = one_line(why);
         return EAW_ERR_IO;
     }
+    eaw_sync_dir_of(path);
     return EAW_OK;
 }
 

@@ -182,5 +182,6 @@ eaw_result eaw_pfm_write(const char *path, int width, int height, int nch,
         set_err(err, errlen, "cannot write the PFM: %s", strerror(e ? e : EIO));
         return EAW_ERR_IO;
     }
+    eaw_sync_dir_of(path);
     return EAW_OK;
 }

@@ -97,14 +97,15 @@ static job *q_pop(queue *q)
 
 /* Signals: the first SIGINT, SIGTERM or SIGHUP (the ssh or tmux session gone) stops the run
  * after the write in flight; a second one removes this process's temporaries and exits at once.
- * SIGQUIT removes them and quits at once with its default action (a core dump). */
-static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+ * SIGQUIT removes them and quits at once with its default action (a core dump), and so do
+ * SIGPIPE, SIGXFSZ and SIGXCPU (a reader gone, a file-size or CPU-time limit: tmpfiles.c). */
+static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE, SIGXFSZ, SIGXCPU};
 #define NSTOP ((int)(sizeof stop_signals / sizeof *stop_signals))
 static volatile sig_atomic_t stop_signal;
 
 static void on_signal(int sig)
 {
-    if (sig == SIGQUIT) {
+    if (sig == SIGQUIT || sig == SIGPIPE || sig == SIGXFSZ || sig == SIGXCPU) {
         eaw_tmp_remove_own();
         signal(sig, SIG_DFL);
         raise(sig);

@@ -345,10 +345,12 @@ int eaw_tmp_same_target(const char *target, const char *path)
     return strcmp(target + td, key) == 0;
 }
 
-/* The signals that end a process by default and that a user or a session sends: SIGHUP when
- * the ssh or tmux session goes, SIGQUIT (the terminal's quit key), whose core dump comes after
- * the removal. */
-static const int guarded[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+/* The signals that end a process by default and that a user, a session or a limit sends: SIGHUP
+ * when the ssh or tmux session goes, SIGQUIT (the terminal's quit key), whose core dump comes
+ * after the removal, SIGPIPE (a --json or -v reader gone), SIGXFSZ (ulimit -f reached by the
+ * write itself) and SIGXCPU (a CPU-time limit, as batch schedulers set). Each still ends the
+ * process as it would have, by the signal. */
+static const int guarded[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE, SIGXFSZ, SIGXCPU};
 
 static void guard_handler(int sig)
 {

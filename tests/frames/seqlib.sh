@@ -68,7 +68,8 @@ wait_temp() {
 # ignored). It execs, so that $! is cmd's pid: for background jobs only.
 dfl() {
     exec $PY -c 'import os, signal, sys
-for s in (signal.SIGINT, signal.SIGQUIT, signal.SIGHUP):
+for s in (signal.SIGINT, signal.SIGQUIT, signal.SIGHUP, signal.SIGPIPE, signal.SIGXFSZ,
+          signal.SIGXCPU):
     signal.signal(s, signal.SIG_DFL)
 os.execv(sys.argv[1], sys.argv[1:])' "$@"
 }

@@ -1,7 +1,9 @@
 # test_hup_quit.sh: SIGHUP (an ssh or tmux session gone) and SIGQUIT during a write leave no
 # temporary: a single-file run removes it and dies of the signal (129, 131); a sequence stops
 # after the write in flight on SIGHUP as on SIGTERM (exit 129, the summary says so) and removes
-# it on SIGQUIT before dumping core (131). Both were left on disk before.
+# it on SIGQUIT before dumping core (131). Both were left on disk before. So do SIGPIPE, SIGXCPU
+# and SIGXFSZ (ulimit -f reached by the write itself): the run dies of them (141, 152, 153) as
+# by default, its temporary gone.
 . "$ROOT/tests/lib.sh"
 . "$ROOT/tests/frames/seqlib.sh"
 ulimit -c 0 # SIGQUIT's core
@@ -32,6 +34,21 @@ one HUP 129 "$EAWDENOISE" in/b_0001.exr -o out/x.exr && [ ! -e out/x.exr ] &&
     ok "single file, SIGHUP: no temporary, exit 129"
 one QUIT 131 "$EAWDENOISE" in/b_0001.exr -o out/x.exr && [ ! -e out/x.exr ] &&
     ok "single file, SIGQUIT: no temporary, exit 131"
+one PIPE 141 "$EAWDENOISE" in/b_0001.exr -o out/x.exr && [ ! -e out/x.exr ] &&
+    ok "single file, SIGPIPE: no temporary, exit 141"
+one XCPU 152 "$EAWDENOISE" in/b_0001.exr -o out/x.exr && [ ! -e out/x.exr ] &&
+    ok "single file, SIGXCPU: no temporary, exit 152"
+one XCPU 152 "$EAWDENOISE" 'in/b_####.exr' -o 'out/d_####.exr' --frames 1-3 &&
+    ok "sequence, SIGXCPU: no temporary, exit 152"
+# The file-size limit: the write's own growth past it raises SIGXFSZ (its default action kills).
+rm -rf out; mkdir out
+(ulimit -f 64; dfl "$EAWDENOISE" in/b_0001.exr -o out/x.exr 2>xfsz.err); rc=$?
+[ $rc -eq 153 ] || fail "ulimit -f: exit $rc, wanted 153 (SIGXFSZ): $(cat xfsz.err)"
+if ls -a out | grep -q eawtmp; then
+    fail "SIGXFSZ: temporary left: $(ls -a out | grep eawtmp)"
+elif [ $rc -eq 153 ] && [ ! -e out/x.exr ]; then
+    ok "ulimit -f: dies of SIGXFSZ (153), no temporary, no output"
+fi
 if one HUP 129 "$EAWDENOISE" 'in/b_####.exr' -o 'out/d_####.exr' --frames 1-3; then
     grep -q "stopped by SIGHUP" sig.err || fail "SIGHUP: the summary does not say so: $(cat sig.err)"
     # The write in flight ran to its rename; the frames after it were not started.
