@@ -44,7 +44,9 @@ TRACE_OBJ = $(TRACE_C:testdata-gen/%.c=$(BUILD)/obj/trace/%.o)
 BINS = $(BUILD)/eawdenoise $(if $(wildcard src/eawdiff.c),$(BUILD)/eawdiff) \
        $(if $(TRACE_C),$(BUILD)/eawtrace)
 LIBA = $(BUILD)/libeaw.a
-SONAME = libeaw.so.$(word 1,$(subst ., ,$(EAW_VERSION)))
+# Before 1.0 the ABI may change with the minor version (eaw.h), so the soname carries it then.
+EAW_MAJOR = $(word 1,$(subst ., ,$(EAW_VERSION)))
+SONAME = libeaw.so.$(EAW_MAJOR)$(if $(filter 0,$(EAW_MAJOR)),.$(word 2,$(subst ., ,$(EAW_VERSION))))
 LIBSO = $(BUILD)/libeaw.so.$(EAW_VERSION)
 EAW_VERSION = $(shell sed -n 's/^\#define EAW_VERSION_STRING "\(.*\)"/\1/p' src/eaw.h)
 LIBDIR ?= $(PREFIX)/lib

@@ -255,7 +255,10 @@ static float sampled_median(const float *v, const float *ok, size_t n)
 
 /* A pixel whose colour is not finite (its guides are) takes the level's ok neighbours, weighted
  * by h and the guide terms only (it has no luminance of its own), and stays nobody's neighbour;
- * with no ok neighbour at this step it keeps what it had (the kernel passed it through). */
+ * with no ok neighbour at this step it keeps what it had (the kernel passed it through). It looks
+ * at all 25 taps even where the level takes 3x3 (auto.h), so that five levels repair a hole of
+ * non-finite pixels about 64 wide, not 32: a repaired pixel is never a neighbour, so only its own
+ * taps can reach finite ones. */
 static void repair(const eaw_auto_level *L, const size_t *idx, size_t nrep, unsigned char *done,
                    int threads)
 {
@@ -273,7 +276,6 @@ static void repair(const eaw_auto_level *L, const size_t *idx, size_t nrep, unsi
             for (int i = 0; i < 5; i++) {
                 long long qx = x + (i - 2) * s;
                 if (qx < 0 || qx >= w) continue;
-                if (L->inner && (i % 4 == 0 || j % 4 == 0)) continue; /* as the level's taps */
                 size_t q = (size_t)(qy * w + qx);
                 if (!(L->ok[q] > 0)) continue;
                 double wt = k[i] * k[j] * exp(-eaw_auto_guide_exponent(L, p, q));

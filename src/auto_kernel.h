@@ -73,7 +73,7 @@ long long eaw_auto_row_scalar(const eaw_auto_level *L, int y, eaw_ring *ring, ea
 long long eaw_auto_row_avx2(const eaw_auto_level *L, int y, eaw_ring *ring, eaw_auto_arows *A);
 long long eaw_auto_row_avx512(const eaw_auto_level *L, int y, eaw_ring *ring, eaw_auto_arows *A);
 
-/* The same level by the formulas above in double, 25 taps per pixel with exp(), no symmetry or
+/* The same level by the formulas above in double, 9 or 25 taps per pixel with exp(), no symmetry or
  * vectors: the oracle the row kernels are tested against (EAW_ISA_REFERENCE in auto mode).
  * g3x3 is recomputed here from var and ok, α and β from ipfoot and the sigmas. */
 void eaw_auto_level_reference(const eaw_auto_level *L, int threads);
@@ -272,7 +272,7 @@ typedef struct akrow {
     long long stride;
 } akrow;
 
-/* The centre's state across its 24 taps: only what the taps read, and the sums. Its colour,
+/* The centre's state across its 8 (or 24) taps: only what the taps read, and the sums. Its colour,
  * variance and ok are read again by ak_finish (ok from α's sign bit) rather than kept: with
  * them live across the taps the registers ran out and the taps spilled (measured). */
 typedef struct akctr {

@@ -11,7 +11,8 @@
  *               different frames from several threads at once. Each call uses OpenMP internally
  *               (params.threads, 0 = OpenMP's default); results are bit-identical for any
  *               thread count.
- *   Cost:       eaw_filter() is O(width * height * levels * 25) exp() evaluations; the fast
+ *   Cost:       eaw_filter() is O(width * height * levels * 25) exp() evaluations (9 in auto
+ *               mode, whose levels take 3x3 taps unless params.all_taps); the fast
  *               paths (EAW_ISA_SCALAR/AVX2/AVX512) do one exp per tap. eaw_params_default(),
  *               eaw_result_string(), eaw_version() and eaw_isa_name() are constant time and
  *               never fail.
@@ -29,9 +30,12 @@ extern "C" {
 #endif
 
 #define EAW_VERSION_MAJOR 0
-#define EAW_VERSION_MINOR 1
+#define EAW_VERSION_MINOR 2
 #define EAW_VERSION_PATCH 0
-#define EAW_VERSION_STRING "0.1.0"
+#define EAW_VERSION_STRING "0.2.0"
+/* Before 1.0 the structs of this header may change between minor versions (0.2 added
+ * eaw_params.all_taps and eaw_report.levels_inner), so the shared library's soname carries the
+ * minor version too (libeaw.so.0.2): a program built against another 0.x does not load it. */
 
 /* Every libeaw function that can fail returns one of these. */
 typedef enum eaw_result {
@@ -100,9 +104,9 @@ typedef struct eaw_params {
     int no_skip;             /* 1: evaluate every pixel (for testing the skips) */
     int force_albedo;        /* 1: demodulate even by an albedo that does not explain the colour
                                 (the detail test of auto_albedo.c, EAW_AUTO_ALBEDO_RATIO) */
-    int all_taps;            /* 1: every level takes the 25 taps of the B3 kernel, not the
-                                inner 3x3 (auto.h) */
     eaw_color_distance color_distance; /* EAW_MODE_LITERAL; default LINEAR */
+    int all_taps; /* EAW_MODE_AUTO, 1: every level takes the 25 taps of the B3 kernel, not the
+                     inner 3x3 (auto.h) */
 } eaw_params;
 
 void eaw_params_default(eaw_params *p);

@@ -165,5 +165,5 @@ expect_exit 0 "$EAWDENOISE" generic.exr -o zips.exr --zip-level 5 --compression 
 # --help and --version go to stdout with exit 0.
 expect_exit 0 "$EAWDENOISE" --help && expect_msg "Usage: eawdenoise INPUT.exr -o OUTPUT.exr"
 [ -n "$("$EAWDENOISE" --help 2>/dev/null)" ] || fail "--help wrote nothing to stdout"
-expect_exit 0 "$EAWDENOISE" --version && expect_msg "eawdenoise 0.1.0"
+expect_exit 0 "$EAWDENOISE" --version && expect_msg "eawdenoise 0.2.0"
 finish

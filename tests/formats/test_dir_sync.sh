@@ -4,37 +4,20 @@
 # the rename into the target, an open of its directory and an fsync of that descriptor.
 . "$ROOT/tests/lib.sh"
 command -v strace >/dev/null || skip "no strace (make deps-test installs it)"
-strace -f -o /dev/null true 2>/dev/null || skip "strace cannot trace here (ptrace refused)"
+strace -ff -o probe true 2>/dev/null || skip "strace cannot trace here (ptrace refused)"
 IN="$ROOT/testdata/box_4spp.exr"
 [ -f "$IN" ] || skip "no $IN (make testdata)"
 mkdir out
 
-# synced TARGET cmd...: runs cmd under strace; TARGET renamed into place, then its directory
-# opened and that descriptor fsync'd, the file's own fsync before the rename.
+# synced TARGET cmd...: runs cmd under strace, a trace file per thread (-ff: no call split by
+# another thread's), and checks it with dir_sync.py: the temporary fsync'd before its rename
+# into TARGET, TARGET's directory opened and fsync'd after it, each fd from its open to its close.
 synced() {
     _t=$1; shift
-    rm -f trace
-    strace -f -qq -o trace -e trace=openat,fsync,rename "$@" 2>err || {
-        fail "$_t: $* failed: $(cat err)"; return 1; }
-    $PY - "$_t" trace <<'EOF' || { fail "$_t: $(cat why)"; return 1; }
-import re, sys
-target, lines = sys.argv[1], open(sys.argv[2]).read().splitlines()
-d = target.rsplit("/", 1)[0] if "/" in target else "."
-why = open("why", "w")
-ren = [i for i, l in enumerate(lines) if re.search(r'rename\("[^"]*", "%s"\)\s*= 0' % re.escape(target), l)]
-if not ren:
-    why.write("no rename into the target"); sys.exit(1)
-r = ren[-1]
-tmp = re.search(r'rename\("([^"]*)"', lines[r]).group(1)
-fd = [re.search(r"=\s*(\d+)$", l).group(1) for l in lines[:r] if '"%s"' % tmp in l and "openat" in l]
-if not fd or not any(re.search(r"fsync\(%s\)\s*= 0" % f, l) for l in lines[:r] for f in fd):
-    why.write("the temporary %s is not fsync'd before its rename" % tmp); sys.exit(1)
-for i in range(r + 1, len(lines)):
-    m = re.search(r'openat\(AT_FDCWD, "%s/?", [^)]*O_DIRECTORY[^)]*\)\s*= (\d+)' % re.escape(d), lines[i])
-    if m and any(re.search(r"fsync\(%s\)\s*= 0" % m.group(1), l) for l in lines[i + 1:]):
-        sys.exit(0)
-why.write("its directory %s is not opened and fsync'd after the rename" % d); sys.exit(1)
-EOF
+    rm -f trace.*
+    strace -ff -qq -o trace -e trace=openat,open,fsync,close,rename,renameat,renameat2 "$@" \
+        2>err || { fail "$_t: $* failed: $(cat err)"; return 1; }
+    $PY "$ROOT/tests/formats/dir_sync.py" "$_t" trace.* || { fail "$_t: $(cat why)"; return 1; }
     ok "$_t: file synced, renamed, directory synced"
 }
 

@@ -46,7 +46,9 @@ rm -rf out; mkdir out
 [ $rc -eq 153 ] || fail "ulimit -f: exit $rc, wanted 153 (SIGXFSZ): $(cat xfsz.err)"
 if ls -a out | grep -q eawtmp; then
     fail "SIGXFSZ: temporary left: $(ls -a out | grep eawtmp)"
-elif [ $rc -eq 153 ] && [ ! -e out/x.exr ]; then
+elif [ -e out/x.exr ]; then
+    fail "SIGXFSZ: an output was left: $(ls -l out/x.exr)"
+elif [ $rc -eq 153 ]; then
     ok "ulimit -f: dies of SIGXFSZ (153), no temporary, no output"
 fi
 if one HUP 129 "$EAWDENOISE" 'in/b_####.exr' -o 'out/d_####.exr' --frames 1-3; then

@@ -245,6 +245,21 @@ static void test_nonfinite(void)
             }
         CHECK(out[k][p] >= lo - 0.2f * (hi - lo) && out[k][p] <= hi + 0.2f * (hi - lo));
     }
+    /* A failed render bucket, a 40x40 block of NaN: its centre is 20 pixels from finite ones,
+     * beyond the 3x3 taps' reach of five levels (16 at step 16), within the 25 taps' (32) that
+     * the repair looks at, so every pixel of it comes out finite. */
+    rng = 99;
+    make_frame(&f);
+    for (int y = 15; y < 55; y++)
+        for (int x = 40; x < 80; x++)
+            col[0][y * W + x] = NAN;
+    CHECK(run(&f, pout, EAW_ISA_AUTO, 2, 5) == EAW_OK);
+    int holes = 0;
+    for (int k = 0; k < 3; k++)
+        for (int i = 0; i < N; i++)
+            holes += !isfinite(out[k][i]) && !bg[i];
+    printf("40x40 NaN block, 5 levels: %d non-finite outputs\n", holes);
+    CHECK(holes == 0);
     /* An all-NaN image stays NaN and nothing fails. */
     for (int k = 0; k < 3; k++)
         for (int i = 0; i < N; i++)
