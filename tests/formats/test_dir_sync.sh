@@ -5,8 +5,8 @@
 . "$ROOT/tests/lib.sh"
 command -v strace >/dev/null || skip "no strace (make deps-test installs it)"
 strace -ff -o probe true 2>/dev/null || skip "strace cannot trace here (ptrace refused)"
-IN="$ROOT/testdata/box_4spp.exr"
-[ -f "$IN" ] || skip "no $IN (make testdata)"
+IN="$ROOT/tests/data/blender34_4spp.exr"
+[ -f "$IN" ] || { echo "no $IN"; exit 1; }
 mkdir out
 
 # synced TARGET cmd...: runs cmd under strace, a trace file per thread (-ff: no call split by
