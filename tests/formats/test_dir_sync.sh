@@ -8,6 +8,9 @@ strace -ff -o probe true 2>/dev/null || skip "strace cannot trace here (ptrace r
 IN="$ROOT/tests/data/blender34_4spp.exr"
 [ -f "$IN" ] || { echo "no $IN"; exit 1; }
 mkdir out
+# LeakSanitizer stops a traced process (it needs ptrace itself): no leak check under strace here
+# (every other test of the sanitizer run has it).
+export ASAN_OPTIONS="${ASAN_OPTIONS:-}${ASAN_OPTIONS:+:}detect_leaks=0"
 
 # synced TARGET cmd...: runs cmd under strace, a trace file per thread (-ff: no call split by
 # another thread's), and checks it with dir_sync.py: the temporary fsync'd before its rename
