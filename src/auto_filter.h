@@ -793,11 +793,11 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
         ones[x] = 1.0f;
     outpass P = {w, frame->color, emi, alb, ones, valid, {NULL}, bg, fixed, done, out};
     long long tiles_skipped = 0;
-    int run = 0, folded = 0, inner = 0;
+    int run = 0, folded = 0;
+    L.inner = !params->all_taps; /* 3x3 taps: auto.h */
     for (int lv = 0; lv < params->levels; lv++) {
         L.s = 1LL << lv;
-        L.kps = 1.0f / (float)L.s;   /* σ_p ∝ sqrt(step): EAW_AUTO_POS_SCALE in auto.h */
-        L.inner = !params->all_taps; /* 3x3 taps: auto.h */
+        L.kps = 1.0f / (float)L.s; /* σ_p ∝ sqrt(step): EAW_AUTO_POS_SCALE in auto.h */
         for (int c = 0; c < 3; c++) {
             L.c[c] = ia[c];
             L.o[c] = ib[c];
@@ -818,7 +818,6 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
             break;
         }
         tiles_skipped += sk;
-        inner += L.inner;
         folded = fold;
         if (nrep) repair(&L, repidx, (size_t)nrep, done, threads);
         run++;
@@ -894,7 +893,7 @@ eaw_result AUTO_FILTER_FN(const eaw_frame *frame, float *const out[3], const eaw
         report->tiles_skipped = tiles_skipped;
         report->tiles_total = (long long)run * ntile * h;
         report->terms_skipped = terms_skipped;
-        report->levels_inner = inner;
+        report->levels_inner = L.inner ? run : 0;
     }
     goto done;
 nomem:

@@ -69,9 +69,7 @@ static eaw_result write_target(const char *path, char *buf, size_t len, const ch
         *target = buf;
         /* The temporary goes beside the target: a signal must find it there too. */
         char dir[4096];
-        const char *slash = strrchr(buf, '/');
-        snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - buf) : 1, slash ? buf : ".");
-        eaw_tmp_watch_dir(dir[0] ? dir : "/");
+        if (eaw_dir_of(buf, dir, sizeof dir)) eaw_tmp_watch_dir(dir);
         if (stat(buf, &sb) != 0) return EAW_OK;
     }
     if (!S_ISREG(sb.st_mode)) {

@@ -94,6 +94,9 @@ eaw_result eaw_image_tmp_path(const char *path, char *tmp, size_t len);
  * data was synced before the rename). Best effort: a directory that cannot be opened or synced
  * (some file systems refuse fsync on one) changes nothing of the write's result. */
 void eaw_sync_dir_of(const char *path);
+/* The directory of path into dir: "." for a bare name, "/" for one at the root, else path up to
+ * its last '/'. 0 when it does not fit in len bytes. */
+int eaw_dir_of(const char *path, char *dir, size_t len);
 
 /* The target's part of its temporaries' names (every atomic write's, exrio.c's too): the base
  * name itself up to EAW_TMP_KEY_MAX bytes; a longer one is cut to EAW_TMP_KEY_MAX - 17 bytes

@@ -170,18 +170,19 @@ eaw_result eaw_image_tmp_path(const char *path, char *tmp, size_t len)
     return eaw_tmp_name(path, 1000000ul + n, tmp, len);
 }
 
-void eaw_sync_dir_of(const char *path)
+int eaw_dir_of(const char *path, char *dir, size_t len)
 {
     const char *slash = strrchr(path, '/');
+    int k = !slash          ? snprintf(dir, len, ".")
+            : slash == path ? snprintf(dir, len, "/")
+                            : snprintf(dir, len, "%.*s", (int)(slash - path), path);
+    return k > 0 && (size_t)k < len;
+}
+
+void eaw_sync_dir_of(const char *path)
+{
     char dir[4096];
-    if (!slash)
-        snprintf(dir, sizeof dir, ".");
-    else if (slash == path)
-        snprintf(dir, sizeof dir, "/");
-    else if ((size_t)(slash - path) < sizeof dir)
-        snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
-    else
-        return;
+    if (!eaw_dir_of(path, dir, sizeof dir)) return;
     int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (fd < 0) return;
     (void)fsync(fd);

@@ -1,9 +1,12 @@
 # mkdetect.py: EXRs with the channel naming schemes eawdenoise must recognise, written by
 # OpenImageIO: Blender 4.x long pass names, "Noisy Image", generic lower-case AOVs, multi-part.
 # Usage: /usr/bin/python3 mkdetect.py OUTDIR
+import os
 import sys
 import numpy as np
-import OpenImageIO as oiio
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from exrparts import write_parts
 
 out = sys.argv[1]
 w, h = 16, 8
@@ -11,22 +14,8 @@ rng = np.random.default_rng(1)
 
 
 def write(path, names, parts=None):
-    if parts is None:
-        parts = [(None, names)]
-    specs = []
-    for pname, chans in parts:
-        s = oiio.ImageSpec(w, h, len(chans), oiio.FLOAT)
-        s.channelnames = tuple(chans)
-        if pname:
-            s.attribute("name", pname)
-        specs.append(s)
-    o = oiio.ImageOutput.create(path)
-    assert o.open(path, tuple(specs)), oiio.geterror()
-    for i, s in enumerate(specs):
-        if i:
-            assert o.open(path, s, "AppendSubimage"), o.geterror()
-        assert o.write_image(rng.random((h, w, s.nchannels), dtype=np.float32)), o.geterror()
-    o.close()
+    parts = [(None, names)] if parts is None else parts
+    write_parts(path, [(p, c, ()) for p, c in parts], w, h, rng)
 
 
 vec = lambda p, sfx="XYZ": [f"{p}.{c}" for c in sfx]

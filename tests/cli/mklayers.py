@@ -2,9 +2,12 @@
 # layers one of which has a dot in its name, a multi-part file with a part per view layer, and
 # UINT channels where an AOV or the colour would be.
 # Usage: /usr/bin/python3 mklayers.py OUTDIR
+import os
 import sys
 import numpy as np
-import OpenImageIO as oiio
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from exrparts import write_parts
 
 out = sys.argv[1]
 w, h = 16, 8
@@ -17,22 +20,7 @@ passes = (vec("Combined", "RGBA") + vec("Normal") + vec("Position") +
 
 def write(path, parts):
     """parts: [(part name or None, channel names, uint channel names)]"""
-    specs = []
-    for pname, chans, uints in parts:
-        s = oiio.ImageSpec(w, h, len(chans), oiio.FLOAT)
-        s.channelnames = tuple(chans)
-        s.channelformats = tuple(oiio.UINT32 if c in uints else oiio.FLOAT for c in chans)
-        if pname:
-            s.attribute("name", pname)
-        specs.append(s)
-    o = oiio.ImageOutput.create(path)
-    assert o.open(path, tuple(specs)), oiio.geterror()
-    for i, s in enumerate(specs):
-        if i:
-            assert o.open(path, s, "AppendSubimage"), o.geterror()
-        px = rng.random((h, w, s.nchannels), dtype=np.float32) + 0.5
-        assert o.write_image(px), o.geterror()
-    o.close()
+    write_parts(path, parts, w, h, rng, 0.5)
 
 
 # Blender names a second view layer "ViewLayer.001": its channels are ViewLayer.001.Combined.R.
